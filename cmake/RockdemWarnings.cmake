@@ -1,0 +1,17 @@
+# Compiler settings applied to rockdem's own targets (not to third-party headers).
+add_library(rockdem_options INTERFACE)
+target_compile_options(rockdem_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion-null -Wnon-virtual-dtor -Wold-style-cast
+  -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wimplicit-fallthrough
+  $<$<BOOL:${ROCKDEM_WERROR}>:-Werror>
+  $<$<BOOL:${ROCKDEM_NATIVE}>:-march=native>
+  $<$<CONFIG:Release>:-O3>)
+if(ROCKDEM_SANITIZE)
+  target_compile_options(rockdem_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                   -fno-sanitize-recover=undefined)
+  target_link_options(rockdem_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+function(rockdem_target_defaults target)
+  target_link_libraries(${target} PRIVATE rockdem_options)
+endfunction()

@@ -1,0 +1,22 @@
+# The DEM library: one folder per layer of the architecture (docs/architecture.md).
+# Sources are collected per folder so that a new model is one file pair plus one registry line.
+set(ROCKDEM_LAYERS engine model specimen loading measure io)
+set(ROCKDEM_CORE_SOURCES)
+foreach(layer IN LISTS ROCKDEM_LAYERS)
+  file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
+  list(APPEND ROCKDEM_CORE_SOURCES ${layer_sources})
+endforeach()
+
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/io/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/rockdem/version.h @ONLY)
+
+add_library(rockdem_core STATIC ${ROCKDEM_CORE_SOURCES})
+target_include_directories(rockdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(rockdem_core PUBLIC Eigen3::Eigen GSL::gsl fmt::fmt spdlog::spdlog
+                                         tomlplusplus::tomlplusplus rockdem_hdf5 OpenMP::OpenMP_CXX)
+rockdem_target_defaults(rockdem_core)
+
+file(GLOB ROCKDEM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
+add_executable(rockdem ${ROCKDEM_APP_SOURCES})
+target_link_libraries(rockdem PRIVATE rockdem_core CLI11::CLI11)
+rockdem_target_defaults(rockdem)
+set_target_properties(rockdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,0 +1,22 @@
+// rockdem: the command line. Each subcommand is a thin layer over the dem library.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <exception>
+
+#include "rockdem/version.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"rockdem: bonded-particle DEM for rock under uniaxial and cyclic compression"};
+  app.set_version_flag("--version", fmt::format("rockdem {} ({})", rockdem::kVersion, rockdem::kGitRevision));
+  app.require_subcommand(0, 1);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (app.get_subcommands().empty()) {
+    fmt::print("{}", app.help());
+  }
+  return 0;
+}

@@ -1,0 +1,28 @@
+# Test suites. Labels: unit (each well under a second), regression (short full runs against stored
+# references), validation (long; excluded from the default suite, see validation/).
+file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+if(UNIT_SOURCES)
+  add_executable(rockdem_unit_tests ${UNIT_SOURCES})
+  target_link_libraries(rockdem_unit_tests PRIVATE rockdem_core GTest::gtest GTest::gtest_main)
+  rockdem_target_defaults(rockdem_unit_tests)
+  gtest_discover_tests(rockdem_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endif()
+
+file(GLOB REGRESSION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.cpp)
+if(REGRESSION_SOURCES)
+  add_executable(rockdem_regression_tests ${REGRESSION_SOURCES})
+  target_link_libraries(rockdem_regression_tests PRIVATE rockdem_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(rockdem_regression_tests PRIVATE
+    ROCKDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ROCKDEM_BINARY="$<TARGET_FILE:rockdem>")
+  add_dependencies(rockdem_regression_tests rockdem)
+  rockdem_target_defaults(rockdem_regression_tests)
+  gtest_discover_tests(rockdem_regression_tests PROPERTIES LABELS regression DISCOVERY_TIMEOUT 60)
+endif()
+
+# Command-line smoke test: the executable starts and reports its version.
+add_test(NAME cli.version COMMAND rockdem --version)
+set_tests_properties(cli.version PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "rockdem [0-9]+\\.[0-9]+\\.[0-9]+")
+
+if(ROCKDEM_WITH_FEM AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem/CMakeLists.txt)
+  add_subdirectory(fem)
+endif()
