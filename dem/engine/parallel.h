@@ -1,0 +1,25 @@
+#pragma once
+// Deterministic OpenMP loops: a range is cut into a number of chunks that depends only on its length
+// (never on the thread count); per-chunk partial results are combined in chunk order afterwards.
+// That makes every sum bitwise identical for any number of threads.
+#include <algorithm>
+#include <cstddef>
+
+namespace rockdem {
+
+// About `grain` items per chunk, at most 512 chunks.
+inline std::size_t chunk_count(std::size_t n, std::size_t grain = 256) {
+  return std::clamp<std::size_t>((n + grain - 1) / grain, 1, 512);
+}
+
+template <class F>
+void parallel_chunks(std::size_t n, std::size_t chunks, int threads, F&& f) {
+  const long nc = static_cast<long>(chunks);
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && n > 512)
+  for (long c = 0; c < nc; ++c) {
+    const std::size_t uc = static_cast<std::size_t>(c);
+    f(uc, n * uc / chunks, n * (uc + 1) / chunks);
+  }
+}
+
+}  // namespace rockdem

@@ -1,0 +1,63 @@
+#pragma once
+// Parameters of a DEM simulation, SI units. Grouped as the scene groups them: contact law, bond law,
+// integration. Defaults are the seed-001 values (001_*.txt, Table 1) where the paper gives one; the
+// others (bond radius multiplier, bond stiffness ratio, safety factor) are not in either paper and are
+// documented choices (papers/README.md: "must be chosen, documented and calibrated").
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace rockdem {
+
+// Contact between touching (overlapping) spheres, and between a sphere and a wall.
+struct ContactParams {
+  std::string law = "linear";       // registry name: "linear" or "hertz_mindlin" (model/registry.cpp)
+  double youngs_modulus = 150e9;    // Pa. linear: Kn = pi D E / 4 (seed 001); hertz: the particle modulus
+  double stiffness_ratio = 0.2;     // Ks / Kn (seed 001: Ks = 0.2 Kn); linear law only
+  double friction = 0.5;            // mu (Mohr-Coulomb). 0: frictionless (no shear force at all);
+                                    // +inf: no slip (shear spring never limited)
+  double restitution = 0.015;       // e (seed 001), used when damping_ratio < 0
+  double damping_ratio = -1.0;      // zeta >= 0 overrides the restitution coefficient
+  bool shear_damping = true;        // a shear dashpot Cs = 2 zeta sqrt(m* Ks) besides the normal one
+  double poisson_ratio = 0.25;      // hertz_mindlin only
+  double hertz_reference_overlap = 0.01;  // hertz_mindlin: overlap / R* at which the tangent stiffness
+                                          // enters the critical time step
+
+  // zeta from e for a linear spring-dashpot: zeta = -ln e / sqrt(pi^2 + ln^2 e) (VALIDATION_NOTES.md).
+  double zeta() const {
+    if (damping_ratio >= 0.0) return damping_ratio;
+    if (restitution >= 1.0) return 0.0;
+    const double le = std::log(restitution);
+    return -le / std::sqrt(M_PI * M_PI + le * le);
+  }
+};
+
+// Parallel bonds (Potyondy & Cundall 2004). Strengths come per bond from Specimen::bonds.
+struct BondParams {
+  std::string law = "parallel_bond";  // registry name (model/registry.cpp)
+  double radius_multiplier = 1.0;     // lambda-bar: R-bar = lambda-bar min(R_A, R_B)
+  double youngs_modulus = 150e9;      // E-bar, Pa: kn-bar = E-bar / (R_A + R_B)
+  double stiffness_ratio = 5.0;       // kappa-bar = kn-bar / ks-bar (5 matches Ks/Kn = 0.2 of the contacts)
+};
+
+struct IntegrationParams {
+  double dt = 0.0;                 // s; 0: dt = safety * critical dt
+  double safety = 0.5;             // fraction of the critical time step used when dt = 0
+  bool adapt_dt = false;           // recompute dt = safety * critical at every neighbour rebuild (genesis)
+  bool rotation = true;            // integrate rotations (off: no torques, no moments, no spins)
+  double local_damping = 0.0;      // alpha, PFC-style local (non-viscous) damping: F_d = -alpha |F| sign(v)
+  double skin = -1.0;              // Verlet skin, m; < 0: 0.1 x mean particle diameter
+  int threads = 0;                 // OpenMP threads; 0: the OpenMP default
+  double max_speed = 0.0;          // blow-up bound, m/s; 0: a particle may move at most 5 % of the
+                                   // smallest radius per step (speed bound 0.05 R_min / dt)
+  bool track_energy = true;        // accumulate dissipation and boundary work every step
+};
+
+struct SimulationParams {
+  double density = 2630.0;         // kg/m^3 (seed 001)
+  ContactParams contact;
+  BondParams bond;
+  IntegrationParams integration;
+};
+
+}  // namespace rockdem

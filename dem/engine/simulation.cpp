@@ -1,0 +1,770 @@
+// The time loop of the DEM engine (velocity Verlet, split into a pre-force and a post-force half as in
+// waLBerla mesa_pd), force evaluation through the contact and bond laws, gathering per particle in a
+// fixed order, walls, breaks, time step and blow-up checks.
+#include "engine/simulation.h"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "engine/parallel.h"
+#include "model/bond_law.h"
+#include "model/contact_law.h"
+
+namespace rockdem {
+
+double EnergyBalance::relative_closure_error() const {
+  const double scale = std::max({std::abs(initial + boundary_work), stored(), dissipated()});
+  return scale > 0.0 ? std::abs(closure_error()) / scale : 0.0;
+}
+
+namespace {
+
+double sphere_mass(double density, double r) { return density * 4.0 / 3.0 * M_PI * r * r * r; }
+
+// Canonical storage order: cells of a grid about two radii wide, z-major; ties by coordinates. It
+// depends only on the geometry, so a renumbered specimen is stored identically.
+std::vector<std::size_t> canonical_order(const Specimen& s) {
+  const std::size_t n = s.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  if (n == 0) return order;
+  Vec3 lo = s.position[0];
+  double rmax = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    lo = lo.cwiseMin(s.position[k]);
+    rmax = std::max(rmax, s.radius[k]);
+  }
+  const double h = std::max(2.0 * rmax, 1e-300);
+  auto key = [&](std::size_t k) {
+    const Vec3 c = (s.position[k] - lo) / h;
+    return std::array<double, 7>{std::floor(c.z()), std::floor(c.y()), std::floor(c.x()), s.position[k].x(),
+                                 s.position[k].y(), s.position[k].z(), s.radius[k]};
+  };
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+  return order;
+}
+
+std::uint64_t fnv1a(std::uint64_t h, const void* data, std::size_t bytes) {
+  const auto* c = static_cast<const unsigned char*>(data);
+  for (std::size_t k = 0; k < bytes; ++k) {
+    h ^= c[k];
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+}  // namespace
+
+Simulation::Simulation(const Specimen& s, const SimulationParams& params) : params_(params) {
+  const std::size_t n = s.size();
+  if (s.id.size() != n || s.radius.size() != n)
+    throw std::invalid_argument(fmt::format("specimen: {} positions, {} ids, {} radii (must be equal)", n,
+                                            s.id.size(), s.radius.size()));
+  if (!(params.density > 0.0)) throw std::invalid_argument(fmt::format("density {} kg/m^3 must be > 0", params.density));
+  const auto& c = params.contact;
+  if (!(c.youngs_modulus > 0.0)) throw std::invalid_argument("contact youngs_modulus must be > 0");
+  if (!(c.friction >= 0.0)) throw std::invalid_argument("contact friction must be >= 0");
+  if (!(c.stiffness_ratio >= 0.0)) throw std::invalid_argument("contact stiffness_ratio must be >= 0");
+  if (c.damping_ratio < 0.0 && !(c.restitution > 0.0 && c.restitution <= 1.0))
+    throw std::invalid_argument(fmt::format("restitution {} must be in (0, 1]", c.restitution));
+  if (c.damping_ratio >= 1.0) throw std::invalid_argument("damping_ratio must be < 1 (underdamped contacts)");
+  const auto& ip = params.integration;
+  if (ip.local_damping < 0.0 || ip.local_damping >= 1.0)
+    throw std::invalid_argument(fmt::format("local_damping {} must be in [0, 1)", ip.local_damping));
+  if (!(ip.safety > 0.0 && ip.safety <= 1.0))
+    throw std::invalid_argument(fmt::format("time step safety factor {} must be in (0, 1]", ip.safety));
+  contact_law_ = make_contact_law(c);
+  if (!s.bonds.empty()) bond_law_ = make_bond_law(params.bond);
+  set_threads(ip.threads);
+
+  // Particles in canonical order.
+  const auto order = canonical_order(s);
+  p_.id.resize(n);
+  p_.x.resize(n);
+  p_.r.resize(n);
+  std::vector<std::uint32_t> storage_of(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t src = order[k];
+    p_.id[k] = s.id[src];
+    p_.x[k] = s.position[src];
+    p_.r[k] = s.radius[src];
+    storage_of[src] = static_cast<std::uint32_t>(k);
+    if (!(s.radius[src] > 0.0))
+      throw std::invalid_argument(fmt::format("particle id {}: radius {} m must be > 0", s.id[src], s.radius[src]));
+  }
+  p_.v.assign(n, Vec3::Zero());
+  p_.w.assign(n, Vec3::Zero());
+  p_.f.assign(n, Vec3::Zero());
+  p_.t.assign(n, Vec3::Zero());
+  p_.m.resize(n);
+  p_.inertia.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    p_.m[k] = sphere_mass(params.density, p_.r[k]);
+    p_.inertia[k] = 0.4 * p_.m[k] * p_.r[k] * p_.r[k];  // solid sphere: I = 2/5 m R^2
+  }
+  p_.fixed.assign(n, 0);
+  p_.broken.assign(n, 0);
+  p_.x_ref = p_.x;
+  p_.r_ref = p_.r;
+  {
+    std::vector<std::uint32_t> sorted_ids(p_.id);
+    std::sort(sorted_ids.begin(), sorted_ids.end());
+    if (std::adjacent_find(sorted_ids.begin(), sorted_ids.end()) != sorted_ids.end())
+      throw std::invalid_argument("specimen: particle ids are not unique");
+  }
+
+  // Bonds in canonical order.
+  const std::size_t nb = s.bonds.size();
+  std::vector<std::size_t> border(nb);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> ends(nb);
+  {
+    std::vector<std::pair<std::uint32_t, std::size_t>> by_id(n);
+    for (std::size_t k = 0; k < n; ++k) by_id[k] = {p_.id[k], k};
+    std::sort(by_id.begin(), by_id.end());
+    auto find = [&](std::uint32_t id, std::size_t bond) {
+      auto it = std::lower_bound(by_id.begin(), by_id.end(), std::make_pair(id, std::size_t{0}));
+      if (it == by_id.end() || it->first != id)
+        throw std::invalid_argument(fmt::format("bond {}: unknown particle id {}", bond, id));
+      return static_cast<std::uint32_t>(it->second);
+    };
+    for (std::size_t k = 0; k < nb; ++k) {
+      std::uint32_t a = find(s.bonds[k].a, k), b = find(s.bonds[k].b, k);
+      if (a == b) throw std::invalid_argument(fmt::format("bond {}: both ends are particle id {}", k, s.bonds[k].a));
+      if (a > b) std::swap(a, b);
+      ends[k] = {a, b};
+      if (!(s.bonds[k].tensile_strength > 0.0) || !(s.bonds[k].shear_strength > 0.0))
+        throw std::invalid_argument(fmt::format("bond {}: strengths {} / {} Pa must be > 0", k,
+                                                s.bonds[k].tensile_strength, s.bonds[k].shear_strength));
+    }
+  }
+  std::iota(border.begin(), border.end(), 0);
+  std::sort(border.begin(), border.end(), [&](std::size_t x, std::size_t y) { return ends[x] < ends[y]; });
+  for (std::size_t k = 1; k < nb; ++k)
+    if (ends[border[k]] == ends[border[k - 1]])
+      throw std::invalid_argument(fmt::format("bonds {} and {} join the same particles", border[k - 1], border[k]));
+  auto& B = bonds_;
+  B.a.resize(nb); B.b.resize(nb); B.spec.resize(nb);
+  B.radius.resize(nb); B.area.resize(nb); B.inertia.resize(nb); B.polar.resize(nb); B.kn.resize(nb); B.ks.resize(nb);
+  B.sigma_c.resize(nb); B.tau_c.resize(nb);
+  B.fn.assign(nb, 0.0); B.mn.assign(nb, 0.0);
+  B.fs.assign(nb, Vec3::Zero()); B.ms.assign(nb, Vec3::Zero());
+  B.f.assign(nb, Vec3::Zero()); B.ta.assign(nb, Vec3::Zero()); B.tb.assign(nb, Vec3::Zero());
+  B.broken.assign(nb, kIntact);
+  B.intact = nb;
+  for (std::size_t k = 0; k < nb; ++k) {
+    const std::size_t src = border[k];
+    B.a[k] = ends[src].first;
+    B.b[k] = ends[src].second;
+    B.spec[k] = static_cast<std::uint32_t>(src);
+    B.sigma_c[k] = s.bonds[src].tensile_strength;
+    B.tau_c[k] = s.bonds[src].shear_strength;
+    bond_law_->setup(p_, B, k);
+  }
+  // Per-particle bond lists, partners ascending (bonds are sorted by (a, b)).
+  bcsr_start_.assign(n + 1, 0);
+  for (std::size_t k = 0; k < nb; ++k) {
+    ++bcsr_start_[B.a[k] + 1];
+    ++bcsr_start_[B.b[k] + 1];
+  }
+  for (std::size_t k = 0; k < n; ++k) bcsr_start_[k + 1] += bcsr_start_[k];
+  bcsr_.resize(2 * nb);
+  fill_.assign(bcsr_start_.begin(), bcsr_start_.end() - 1);
+  for (std::size_t k = 0; k < nb; ++k) {
+    bcsr_[fill_[B.a[k]]++] = static_cast<std::uint32_t>(2 * k);
+    bcsr_[fill_[B.b[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
+  }
+  bsum_.resize(chunk_count(nb));
+  psum_.resize(chunk_count(n));
+  if (ip.local_damping > 0.0) fdamp_.assign(n, Vec3::Zero());
+
+  double dmean = 0.0;
+  for (double r : p_.r) dmean += 2.0 * r;
+  dmean = n > 0 ? dmean / static_cast<double>(n) : 0.0;
+  skin_ = ip.skin >= 0.0 ? ip.skin : 0.1 * dmean;
+
+  // Fingerprint of what restore_state requires to be the same.
+  std::uint64_t h = 1469598103934665603ULL;
+  for (std::size_t k = 0; k < n; ++k) {
+    h = fnv1a(h, &p_.id[k], sizeof(std::uint32_t));
+    h = fnv1a(h, p_.x[k].data(), 3 * sizeof(double));
+    h = fnv1a(h, &p_.r[k], sizeof(double));
+  }
+  for (std::size_t k = 0; k < nb; ++k) {
+    h = fnv1a(h, &B.a[k], sizeof(std::uint32_t));
+    h = fnv1a(h, &B.b[k], sizeof(std::uint32_t));
+    h = fnv1a(h, &B.sigma_c[k], sizeof(double));
+  }
+  fingerprint_ = h;
+
+  rebuild();  // contacts, critical time step
+  if (ip.dt > 0.0) {
+    check_dt(ip.dt);
+    dt_ = ip.dt;
+  } else {
+    if (!std::isfinite(dt_crit_)) throw std::invalid_argument("no particles to integrate: no critical time step");
+    dt_ = ip.safety * dt_crit_;
+  }
+  max_speed_ = ip.max_speed;
+  compute_forces();  // velocities are zero: only elastic forces of initial overlaps
+  gather_kick(false);
+  e_initial_ = energy().stored();
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::set_threads(int threads) {
+  threads_ = threads > 0 ? threads : omp_get_max_threads();
+}
+
+std::size_t Simulation::index_of(std::uint32_t id) const {
+  for (std::size_t k = 0; k < p_.size(); ++k)
+    if (p_.id[k] == id) return k;
+  throw std::out_of_range(fmt::format("no particle with id {}", id));
+}
+
+void Simulation::check_dt(double dt) const {
+  if (!(dt > 0.0)) throw TimeStepError(fmt::format("time step {} s must be > 0", dt));
+  if (dt > dt_crit_)
+    throw TimeStepError(fmt::format(
+        "time step {:.6g} s is above the critical time step {:.6g} s (min over particles of sqrt(m/k) and "
+        "sqrt(I/k_rot)); use at most {:.6g} s or set dt = 0 to use safety x critical",
+        dt, dt_crit_, dt_crit_));
+}
+
+void Simulation::set_dt(double dt) {
+  check_dt(dt);
+  dt_ = dt;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Time loop: kick-drift, walls, neighbour list, forces, gather-kick.
+
+void Simulation::step(std::int64_t nsteps) {
+  for (std::int64_t s = 0; s < nsteps; ++s) {
+    kick_drift();
+    move_walls();
+    if (needs_rebuild()) rebuild();
+    compute_forces();
+    gather_kick(true);
+    time_ += dt_;
+    ++step_;
+  }
+}
+
+// v(n+1/2) = v(n) + dt/2 a(n); x(n+1) = x(n) + dt v(n+1/2); the same for the spins.
+void Simulation::kick_drift() {
+  const double dt = dt_, hdt = 0.5 * dt_;
+  const bool rot = params_.integration.rotation;
+  const bool damp = !fdamp_.empty();
+  const std::size_t n = p_.size();
+  parallel_chunks(n, psum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
+    double moved = 0.0;
+    for (std::size_t k = b; k < e; ++k) {
+      if (!p_.fixed[k]) {
+        Vec3 f = p_.f[k];
+        if (damp) f += fdamp_[k];
+        p_.v[k] += (hdt / p_.m[k]) * f;
+        if (rot) p_.w[k] += (hdt / p_.inertia[k]) * p_.t[k];
+      }
+      p_.x[k] += dt * p_.v[k];
+      moved = std::max(moved, (p_.x[k] - p_.x_ref[k]).norm() + std::max(0.0, p_.r[k] - p_.r_ref[k]));
+    }
+    psum_[c].moved = moved;
+  });
+  max_moved_ = 0.0;
+  for (const auto& cs : psum_) max_moved_ = std::max(max_moved_, cs.moved);
+}
+
+void Simulation::move_walls() {
+  for (auto& w : walls_) {
+    if (w.mode == Wall::Mode::Servo) {
+      const double speed = std::clamp(w.servo_gain * (w.servo_target - w.normal_force()), -w.servo_max_speed,
+                                      w.servo_max_speed);
+      w.velocity = speed * w.normal;
+    }
+    const Vec3 dx = dt_ * w.velocity;
+    w.point += dx;
+    w.displacement += dx;
+    w.moved_since_rebuild += dx.norm();
+  }
+}
+
+// Verlet skin: a pair can only come into contact after the two have drifted by a skin in total.
+bool Simulation::needs_rebuild() const {
+  if (rebuild_requested_) return true;
+  if (max_moved_ > 0.5 * skin_) return true;
+  double wmax = 0.0;
+  for (const auto& w : walls_) wmax = std::max(wmax, w.moved_since_rebuild);
+  return max_moved_ + wmax > skin_;
+}
+
+void Simulation::rebuild() {
+  const std::size_t n = p_.size();
+  // Sphere-sphere candidates, carrying the shear history of continuing contacts (both lists sorted).
+  cells_.pairs(p_.x, p_.r, skin_, threads_, new_i_, new_j_);
+  std::swap(c_, c_old_);
+  c_.resize(new_i_.size());
+  std::size_t o = 0;
+  const std::size_t no = c_old_.size();
+  for (std::size_t k = 0; k < new_i_.size(); ++k) {
+    const std::uint32_t i = new_i_[k], j = new_j_[k];
+    c_.i[k] = i;
+    c_.j[k] = j;
+    c_.f[k].setZero();
+    c_.ti[k].setZero();
+    c_.tj[k].setZero();
+    while (o < no && (c_old_.i[o] < i || (c_old_.i[o] == i && c_old_.j[o] < j))) ++o;
+    if (o < no && c_old_.i[o] == i && c_old_.j[o] == j) {
+      c_.hist[k] = c_old_.hist[o];
+      c_.touching[k] = c_old_.touching[o];
+    } else {
+      c_.hist[k].setZero();
+      c_.touching[k] = 0;
+    }
+  }
+  // Sphere-wall candidates, sorted by (particle, wall).
+  std::swap(wc_, wc_old_);
+  wc_.p.clear(); wc_.wall.clear(); wc_.hist.clear(); wc_.f.clear(); wc_.t.clear(); wc_.touching.clear();
+  wcsr_start_.assign(n + 1, 0);
+  o = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      const double gap = (p_.x[k] - walls_[w].point).dot(walls_[w].normal) - p_.r[k];
+      if (gap >= skin_) continue;
+      const auto pk = static_cast<std::uint32_t>(k), ww = static_cast<std::uint32_t>(w);
+      while (o < wc_old_.size() && (wc_old_.p[o] < pk || (wc_old_.p[o] == pk && wc_old_.wall[o] < ww))) ++o;
+      const bool cont = o < wc_old_.size() && wc_old_.p[o] == pk && wc_old_.wall[o] == ww;
+      wc_.p.push_back(pk);
+      wc_.wall.push_back(ww);
+      wc_.hist.push_back(cont ? wc_old_.hist[o] : Vec3::Zero());
+      wc_.touching.push_back(cont ? wc_old_.touching[o] : 0);
+      wc_.f.push_back(Vec3::Zero());
+      wc_.t.push_back(Vec3::Zero());
+    }
+    wcsr_start_[k + 1] = static_cast<std::uint32_t>(wc_.size());
+  }
+  build_contact_csr();
+  csum_.resize(chunk_count(c_.size()));
+  wsum_.resize(chunk_count(wc_.size(), 64));
+  p_.x_ref = p_.x;
+  p_.r_ref = p_.r;
+  rmin_ = std::numeric_limits<double>::infinity();
+  for (double r : p_.r) rmin_ = std::min(rmin_, r);
+  for (auto& w : walls_) w.moved_since_rebuild = 0.0;
+  max_moved_ = 0.0;
+  rebuild_requested_ = false;
+  ++rebuilds_;
+  update_critical_dt();
+  if (params_.integration.adapt_dt && std::isfinite(dt_crit_)) {
+    dt_ = params_.integration.safety * dt_crit_;
+  } else if (dt_ > 0.0 && dt_ > dt_crit_) {
+    throw TimeStepError(fmt::format("at step {}: the contacts now present make the critical time step {:.6g} s, "
+                                    "below the time step {:.6g} s; lower dt or use adapt_dt",
+                                    step_, dt_crit_, dt_));
+  }
+}
+
+// Per-particle contact lists. Filling in contact order gives each particle its partners ascending:
+// first the partners i < k (contacts (i, k), sorted by i), then the partners j > k.
+void Simulation::build_contact_csr() {
+  const std::size_t n = p_.size(), nc = c_.size();
+  ccsr_start_.assign(n + 1, 0);
+  for (std::size_t k = 0; k < nc; ++k) {
+    ++ccsr_start_[c_.i[k] + 1];
+    ++ccsr_start_[c_.j[k] + 1];
+  }
+  for (std::size_t k = 0; k < n; ++k) ccsr_start_[k + 1] += ccsr_start_[k];
+  ccsr_.resize(2 * nc);
+  fill_.assign(ccsr_start_.begin(), ccsr_start_.end() - 1);
+  for (std::size_t k = 0; k < nc; ++k) {
+    ccsr_[fill_[c_.i[k]]++] = static_cast<std::uint32_t>(2 * k);
+    ccsr_[fill_[c_.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
+  }
+}
+
+// Critical time step (VALIDATION_NOTES.md "Time step and stability"): min over particles of
+// sqrt(m / k_tr) and sqrt(I / k_rot), k_tr = sum (Kn + kn-bar A), k_rot = sum [R^2 (Ks + ks-bar A) +
+// kn-bar I + ks-bar J], over all contact candidates in the neighbour list (conservative), bonds, walls.
+// A particle without any gets the stiffness of one contact with an equal sphere.
+void Simulation::update_critical_dt() {
+  const std::size_t n = p_.size();
+  ktr_.assign(n, 0.0);
+  krot_.assign(n, 0.0);
+  for (std::size_t k = 0; k < c_.size(); ++k) {
+    const std::uint32_t i = c_.i[k], j = c_.j[k];
+    const auto s = contact_law_->stiffness(p_.r[i], p_.r[j]);
+    ktr_[i] += s.kn;
+    ktr_[j] += s.kn;
+    krot_[i] += p_.r[i] * p_.r[i] * s.ks;
+    krot_[j] += p_.r[j] * p_.r[j] * s.ks;
+  }
+  for (std::size_t k = 0; k < wc_.size(); ++k) {
+    const std::uint32_t i = wc_.p[k];
+    const auto s = contact_law_->stiffness(p_.r[i], 0.0);
+    ktr_[i] += s.kn;
+    krot_[i] += p_.r[i] * p_.r[i] * s.ks;
+  }
+  for (std::size_t k = 0; k < bonds_.size(); ++k) {
+    if (bonds_.broken[k] != kIntact) continue;
+    const auto s = bond_law_->stiffness(bonds_, k);
+    for (const std::uint32_t i : {bonds_.a[k], bonds_.b[k]}) {
+      ktr_[i] += s.normal;
+      krot_[i] += p_.r[i] * p_.r[i] * s.shear + s.bending + s.twist;
+    }
+  }
+  double dtc = std::numeric_limits<double>::infinity();
+  const bool rot = params_.integration.rotation;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (p_.fixed[k]) continue;
+    if (ktr_[k] == 0.0) {
+      const auto s = contact_law_->stiffness(p_.r[k], p_.r[k]);
+      ktr_[k] = s.kn;
+      krot_[k] = p_.r[k] * p_.r[k] * s.ks;
+    }
+    dtc = std::min(dtc, std::sqrt(p_.m[k] / ktr_[k]));
+    if (rot && krot_[k] > 0.0) dtc = std::min(dtc, std::sqrt(p_.inertia[k] / krot_[k]));
+  }
+  dt_crit_ = dtc;
+}
+
+void Simulation::compute_forces() {
+  const ContactStepInfo ci{dt_, params_.integration.rotation, params_.integration.track_energy};
+  parallel_chunks(c_.size(), csum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
+    ContactDissipation d;
+    contact_law_->pairs(p_, c_, b, e, ci, d);
+    csum_[c].dashpot = d.dashpot;
+    csum_[c].friction = d.friction;
+  });
+  if (!wc_.p.empty()) {
+    parallel_chunks(wc_.size(), wsum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
+      ContactDissipation d;
+      contact_law_->walls(p_, walls_, wc_, b, e, ci, d);
+      wsum_[c].dashpot = d.dashpot;
+      wsum_[c].friction = d.friction;
+    });
+  }
+  if (bonds_.intact > 0) {
+    const BondStepInfo bi{dt_, params_.integration.rotation};
+    parallel_chunks(bonds_.size(), bsum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
+      bsum_[c].failed = bond_law_->compute(p_, bonds_, b, e, bi);
+    });
+    process_breaks();
+  }
+  if (params_.integration.track_energy) {
+    for (const auto& s : csum_) {
+      e_dashpot_ += s.dashpot;
+      e_friction_ += s.friction;
+    }
+    for (std::size_t c = 0; c < wsum_.size() && !wc_.p.empty(); ++c) {
+      e_dashpot_ += wsum_[c].dashpot;
+      e_friction_ += wsum_[c].friction;
+    }
+  }
+}
+
+// Record and remove the bonds that failed this step, in bond order (deterministic).
+void Simulation::process_breaks() {
+  const std::size_t nb = bonds_.size(), chunks = bsum_.size();
+  for (std::size_t c = 0; c < chunks; ++c) {
+    if (bsum_[c].failed == 0) continue;
+    for (std::size_t k = nb * c / chunks; k < nb * (c + 1) / chunks; ++k) {
+      if (bonds_.broken[k] != kNewlyBroken) continue;
+      const std::uint32_t a = bonds_.a[k], b = bonds_.b[k];
+      const Vec3 d = p_.x[b] - p_.x[a];
+      const double dist = d.norm();
+      BreakEvent ev;
+      ev.time = time_ + dt_;
+      ev.step = step_ + 1;
+      ev.bond = bonds_.spec[k];
+      ev.a = p_.id[a];
+      ev.b = p_.id[b];
+      ev.normal = d / dist;
+      ev.point = p_.x[a] + (p_.r[a] + 0.5 * (dist - p_.r[a] - p_.r[b])) * ev.normal;
+      ev.normal_force = bonds_.fn[k];
+      ev.shear_force = bonds_.fs[k];
+      ev.twist_moment = bonds_.mn[k];
+      ev.bending_moment = bonds_.ms[k];
+      ev.sigma_max = bond_law_->sigma_max(bonds_, k);
+      ev.tau_max = bond_law_->tau_max(bonds_, k);
+      ev.mode = ev.sigma_max / bonds_.sigma_c[k] >= ev.tau_max / bonds_.tau_c[k] ? BreakMode::Tensile
+                                                                                 : BreakMode::Shear;
+      ev.strain_energy = bond_law_->strain_energy(bonds_, k);
+      events_.push_back(ev);
+      e_released_ += ev.strain_energy;
+      bonds_.broken[k] = kBroken;
+      --bonds_.intact;
+      ++p_.broken[a];
+      ++p_.broken[b];
+    }
+  }
+}
+
+// Sum per particle in a fixed order (contacts by partner, bonds by partner, walls by index), local
+// damping, then v(n+1) = v(n+1/2) + dt/2 a(n+1) (kick = false at construction: forces only).
+void Simulation::gather_kick(bool kick) {
+  const double hdt = 0.5 * dt_;
+  const bool rot = params_.integration.rotation;
+  const double alpha = params_.integration.local_damping;
+  const bool energy = params_.integration.track_energy;
+  // Blow-up bound: the given speed, or no particle moving more than 5 % of the smallest radius per step.
+  const double bound = max_speed_ > 0.0 ? max_speed_ : 0.05 * rmin_ / dt_;
+  const std::size_t n = p_.size();
+  const bool has_bonds = !bonds_.f.empty();
+  parallel_chunks(n, psum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
+    double local = 0.0;
+    std::int64_t bad = -1;
+    for (std::size_t k = b; k < e; ++k) {
+      Vec3 F = Vec3::Zero(), T = Vec3::Zero();
+      for (std::uint32_t s = ccsr_start_[k]; s < ccsr_start_[k + 1]; ++s) {
+        const std::uint32_t en = ccsr_[s], q = en >> 1;
+        if (en & 1u) {
+          F -= c_.f[q];
+          if (rot) T += c_.tj[q];
+        } else {
+          F += c_.f[q];
+          if (rot) T += c_.ti[q];
+        }
+      }
+      if (has_bonds) {
+        for (std::uint32_t s = bcsr_start_[k]; s < bcsr_start_[k + 1]; ++s) {
+          const std::uint32_t en = bcsr_[s], q = en >> 1;
+          if (en & 1u) {
+            F -= bonds_.f[q];
+            if (rot) T += bonds_.tb[q];
+          } else {
+            F += bonds_.f[q];
+            if (rot) T += bonds_.ta[q];
+          }
+        }
+      }
+      for (std::uint32_t s = wcsr_start_[k]; s < wcsr_start_[k + 1]; ++s) {
+        F += wc_.f[s];
+        if (rot) T += wc_.t[s];
+      }
+      p_.f[k] = F;
+      p_.t[k] = T;
+      if (p_.fixed[k]) continue;
+      Vec3 Ft = F;
+      if (alpha > 0.0) {
+        // PFC local damping: F_d,i = -alpha |F_i| sign(v_i), per component, with v = v(n+1/2).
+        Vec3 fd;
+        for (int d = 0; d < 3; ++d) {
+          const double vd = p_.v[k][d];
+          fd[d] = vd > 0.0 ? -alpha * std::abs(F[d]) : (vd < 0.0 ? alpha * std::abs(F[d]) : 0.0);
+        }
+        fdamp_[k] = fd;
+        Ft += fd;
+        if (energy && kick) local -= fd.dot(p_.v[k]) * dt_;
+      }
+      if (!kick) continue;
+      p_.v[k] += (hdt / p_.m[k]) * Ft;
+      if (rot) p_.w[k] += (hdt / p_.inertia[k]) * T;
+      const double v2 = p_.v[k].squaredNorm() + (rot ? p_.w[k].squaredNorm() * p_.r[k] * p_.r[k] : 0.0);
+      if (bad < 0 && !(v2 <= bound * bound)) bad = static_cast<std::int64_t>(k);
+    }
+    psum_[c].local = local;
+    psum_[c].bad = bad;
+  });
+  // Walls: force of the particles on each wall, summed in contact order; boundary work (trapezoid).
+  for (auto& w : walls_) {
+    w.force_prev = w.force;
+    w.force.setZero();
+  }
+  for (std::size_t k = 0; k < wc_.size(); ++k) walls_[wc_.wall[k]].force -= wc_.f[k];
+  if (!kick) {
+    for (auto& w : walls_) w.force_prev = w.force;
+    return;
+  }
+  if (energy) {
+    for (const auto& w : walls_) e_boundary_ += -0.5 * dt_ * (w.force + w.force_prev).dot(w.velocity);
+    for (const auto& s : psum_) e_local_ += s.local;
+  }
+  for (const auto& s : psum_)
+    if (s.bad >= 0) blow_up(static_cast<std::size_t>(s.bad));
+}
+
+void Simulation::blow_up(std::size_t k) const {
+  const double speed = p_.v[k].norm();
+  std::string cause;
+  if (!std::isfinite(speed) || !std::isfinite(p_.w[k].norm())) {
+    cause = fmt::format("non-finite velocity; likely a time step too large for the stiffness (dt = {:.4g} s, "
+                        "critical {:.4g} s), coincident particles or an invalid parameter",
+                        dt_, dt_crit_);
+  } else {
+    double worst = 0.0;
+    for (std::uint32_t s = ccsr_start_[k]; s < ccsr_start_[k + 1]; ++s) {
+      const std::uint32_t q = ccsr_[s] >> 1;
+      const double d = p_.r[c_.i[q]] + p_.r[c_.j[q]] - (p_.x[c_.j[q]] - p_.x[c_.i[q]]).norm();
+      worst = std::max(worst, d / p_.r[k]);
+    }
+    double wall_speed = 0.0;
+    for (const auto& w : walls_) wall_speed = std::max(wall_speed, w.velocity.norm());
+    if (worst > 0.1)
+      cause = fmt::format("an overlap of {:.0f} % of its radius: overlapping input positions or too soft contacts",
+                          100.0 * worst);
+    else if (dt_ > 0.9 * dt_crit_)
+      cause = fmt::format("a time step close to critical (dt = {:.4g} s, critical {:.4g} s)", dt_, dt_crit_);
+    else if (wall_speed > 0.5 * speed)
+      cause = fmt::format("a wall moving at {:.4g} m/s", wall_speed);
+    else
+      cause = "a velocity set too high, or unstable contact parameters";
+  }
+  throw BlowUpError(fmt::format("blow-up at step {} (t = {:.6g} s): particle id {} at ({:.6g}, {:.6g}, {:.6g}) m "
+                                "moves at {:.4g} m/s; likely cause: {}",
+                                step_ + 1, time_ + dt_, p_.id[k], p_.x[k].x(), p_.x[k].y(), p_.x[k].z(), speed, cause),
+                    step_ + 1, p_.id[k]);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Accessors and setters.
+
+std::uint32_t Simulation::contact_count(std::size_t k) const {
+  std::uint32_t count = 0;
+  for (std::uint32_t s = ccsr_start_[k]; s < ccsr_start_[k + 1]; ++s) count += c_.touching[ccsr_[s] >> 1];
+  for (std::uint32_t s = wcsr_start_[k]; s < wcsr_start_[k + 1]; ++s) count += wc_.touching[s];
+  return count;
+}
+
+std::uint32_t Simulation::bond_count(std::size_t k) const {
+  std::uint32_t count = 0;
+  for (std::uint32_t s = bcsr_start_[k]; s < bcsr_start_[k + 1]; ++s)
+    count += bonds_.broken[bcsr_[s] >> 1] == kIntact ? 1u : 0u;
+  return count;
+}
+
+void Simulation::set_radius(std::size_t k, double r) {
+  if (!(r > 0.0)) throw std::invalid_argument(fmt::format("particle id {}: radius {} m must be > 0", p_.id[k], r));
+  p_.r[k] = r;
+  p_.m[k] = sphere_mass(params_.density, r);
+  p_.inertia[k] = 0.4 * p_.m[k] * r * r;
+  for (std::uint32_t s = bcsr_start_[k]; s < bcsr_start_[k + 1]; ++s) bond_law_->setup(p_, bonds_, bcsr_[s] >> 1);
+  if (r < p_.r_ref[k]) p_.r_ref[k] = r;  // shrinking never creates a contact
+  rmin_ = std::min(rmin_, r);
+}
+
+void Simulation::set_position(std::size_t k, const Vec3& x) {
+  p_.x[k] = x;
+  rebuild_requested_ = true;
+}
+void Simulation::set_velocity(std::size_t k, const Vec3& v) { p_.v[k] = v; }
+void Simulation::set_angular_velocity(std::size_t k, const Vec3& w) { p_.w[k] = w; }
+void Simulation::set_fixed(std::size_t k, bool fixed) {
+  p_.fixed[k] = fixed ? 1 : 0;
+  rebuild_requested_ = true;  // the critical time step skips fixed particles
+}
+
+std::size_t Simulation::add_wall(const Vec3& point, const Vec3& normal) {
+  const double len = normal.norm();
+  if (!(len > 0.0) || std::abs(len - 1.0) > 1e-9)
+    throw std::invalid_argument(fmt::format("wall normal ({}, {}, {}) must be a unit vector", normal.x(),
+                                            normal.y(), normal.z()));
+  Wall w;
+  w.point = point;
+  w.normal = normal / len;
+  walls_.push_back(w);
+  rebuild();  // contact candidates and critical time step now; the wall's forces act from the next step
+  return walls_.size() - 1;
+}
+
+void Simulation::set_wall_velocity(std::size_t w, const Vec3& v) {
+  walls_.at(w).mode = Wall::Mode::Velocity;
+  walls_[w].velocity = v;
+}
+
+void Simulation::set_wall_servo(std::size_t w, double target_force, double gain, double max_speed) {
+  if (!(gain >= 0.0) || !(max_speed >= 0.0))
+    throw std::invalid_argument("wall servo: gain and max_speed must be >= 0");
+  auto& wl = walls_.at(w);
+  wl.mode = Wall::Mode::Servo;
+  wl.servo_target = target_force;
+  wl.servo_gain = gain;
+  wl.servo_max_speed = max_speed;
+}
+
+std::span<const BreakEvent> Simulation::new_break_events() {
+  const std::size_t from = events_seen_;
+  events_seen_ = events_.size();
+  return std::span<const BreakEvent>(events_).subspan(from);
+}
+
+double Simulation::unbalanced_force_ratio() const {
+  double fsum = 0.0, csum = 0.0;
+  std::size_t nf = 0, nc = 0;
+  for (std::size_t k = 0; k < p_.size(); ++k)
+    if (!p_.fixed[k]) {
+      fsum += p_.f[k].norm();
+      ++nf;
+    }
+  for (std::size_t k = 0; k < c_.size(); ++k)
+    if (c_.touching[k]) {
+      csum += c_.f[k].norm();
+      ++nc;
+    }
+  for (std::size_t k = 0; k < wc_.size(); ++k)
+    if (wc_.touching[k]) {
+      csum += wc_.f[k].norm();
+      ++nc;
+    }
+  for (std::size_t k = 0; k < bonds_.size(); ++k)
+    if (bonds_.broken[k] == kIntact) {
+      csum += bonds_.f[k].norm();
+      ++nc;
+    }
+  if (nf == 0 || nc == 0 || csum == 0.0) return 0.0;
+  return (fsum / static_cast<double>(nf)) / (csum / static_cast<double>(nc));
+}
+
+std::size_t Simulation::touching_contacts() const {
+  std::size_t n = 0;
+  for (auto t : c_.touching) n += t;
+  for (auto t : wc_.touching) n += t;
+  return n;
+}
+
+EnergyBalance Simulation::energy() const {
+  EnergyBalance e;
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    e.kinetic_translational += 0.5 * p_.m[k] * p_.v[k].squaredNorm();
+    e.kinetic_rotational += 0.5 * p_.inertia[k] * p_.w[k].squaredNorm();
+  }
+  for (std::size_t k = 0; k < c_.size(); ++k) {
+    if (!c_.touching[k]) continue;
+    const std::uint32_t i = c_.i[k], j = c_.j[k];
+    const double delta = p_.r[i] + p_.r[j] - (p_.x[j] - p_.x[i]).norm();
+    if (delta > 0.0) e.contact_strain += contact_law_->strain_energy(delta, p_.r[i], p_.r[j], c_.hist[k]);
+  }
+  for (std::size_t k = 0; k < wc_.size(); ++k) {
+    if (!wc_.touching[k]) continue;
+    const std::uint32_t i = wc_.p[k];
+    const Wall& w = walls_[wc_.wall[k]];
+    const double delta = p_.r[i] - (p_.x[i] - w.point).dot(w.normal);
+    if (delta > 0.0) e.contact_strain += contact_law_->strain_energy(delta, p_.r[i], 0.0, wc_.hist[k]);
+  }
+  for (std::size_t k = 0; k < bonds_.size(); ++k)
+    if (bonds_.broken[k] == kIntact) e.bond_strain += bond_law_->strain_energy(bonds_, k);
+  e.boundary_work = e_boundary_;
+  e.dashpot = e_dashpot_;
+  e.friction = e_friction_;
+  e.local_damping = e_local_;
+  e.bond_released = e_released_;
+  e.initial = e_initial_;
+  return e;
+}
+
+Specimen Simulation::to_specimen() const {
+  Specimen s;
+  s.id = p_.id;
+  s.position = p_.x;
+  s.radius = p_.r;
+  for (std::size_t k = 0; k < bonds_.size(); ++k)
+    if (bonds_.broken[k] == kIntact)
+      s.bonds.push_back({p_.id[bonds_.a[k]], p_.id[bonds_.b[k]], bonds_.sigma_c[k], bonds_.tau_c[k]});
+  return s;
+}
+
+}  // namespace rockdem

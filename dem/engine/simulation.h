@@ -1,0 +1,189 @@
+#pragma once
+// rockdem's DEM engine: bonded spheres between rigid walls, stepped with velocity Verlet.
+//
+//   Simulation sim(specimen, params);          // sorts particles into a canonical order, finds contacts
+//   std::size_t top = sim.add_wall(p, -ez);    // walls: point + unit normal pointing to the particles
+//   sim.set_wall_velocity(top, {0, 0, -0.03});
+//   while (...) { sim.step(100); sim.wall_normal_force(top); sim.new_break_events(); sim.energy(); }
+//
+// Particles are addressed by storage index k in [0, size()); the storage order is the engine's own (a
+// spatial order fixed at construction, independent of the specimen's order and ids), id(k) gives the
+// stable particle id and index_of(id) the way back. Results are bitwise identical for any thread count
+// and for any renumbering of the input. See docs/architecture.md ("Engine") for the time loop.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/neighbor_search.h"
+#include "engine/params.h"
+#include "engine/state.h"
+#include "specimen/specimen.h"
+
+namespace rockdem {
+
+class ContactLaw;
+class BondLaw;
+
+// A time step above the critical one (the message states both).
+class TimeStepError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A run that blew up: a non-finite or too fast particle. The state up to the failing step is kept.
+class BlowUpError : public std::runtime_error {
+ public:
+  BlowUpError(const std::string& what, std::int64_t step, std::uint32_t particle_id)
+      : std::runtime_error(what), step_(step), particle_id_(particle_id) {}
+  std::int64_t step() const { return step_; }
+  std::uint32_t particle_id() const { return particle_id_; }
+
+ private:
+  std::int64_t step_;
+  std::uint32_t particle_id_;
+};
+
+class Simulation {
+ public:
+  // Throws std::invalid_argument for bad input (unknown law: the message lists the known ones) and
+  // TimeStepError when params.integration.dt is above the critical time step.
+  Simulation(const Specimen& specimen, const SimulationParams& params);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // ---- time loop ----
+  void step(std::int64_t n = 1);  // throws BlowUpError (and TimeStepError when a rebuild finds dt > critical)
+  double time() const { return time_; }
+  std::int64_t step_count() const { return step_; }
+  double dt() const { return dt_; }
+  double critical_dt() const { return dt_crit_; }  // recomputed at every neighbour rebuild
+  void set_dt(double dt);                           // throws TimeStepError above critical_dt()
+  int threads() const { return threads_; }
+  void set_threads(int threads);                    // 0: OpenMP default; results do not depend on it
+  const SimulationParams& params() const { return params_; }
+  std::int64_t neighbor_rebuilds() const { return rebuilds_; }
+
+  // ---- particles (storage index k) ----
+  std::size_t size() const { return p_.size(); }
+  std::uint32_t id(std::size_t k) const { return p_.id[k]; }
+  std::size_t index_of(std::uint32_t id) const;  // throws std::out_of_range for an unknown id
+  const Vec3& position(std::size_t k) const { return p_.x[k]; }
+  const Vec3& velocity(std::size_t k) const { return p_.v[k]; }
+  const Vec3& angular_velocity(std::size_t k) const { return p_.w[k]; }
+  const Vec3& force(std::size_t k) const { return p_.f[k]; }   // contacts + bonds + walls, no damping
+  const Vec3& torque(std::size_t k) const { return p_.t[k]; }
+  double radius(std::size_t k) const { return p_.r[k]; }
+  double mass(std::size_t k) const { return p_.m[k]; }
+  double inertia(std::size_t k) const { return p_.inertia[k]; }  // 0.4 m R^2
+  bool fixed(std::size_t k) const { return p_.fixed[k] != 0; }
+  std::uint32_t broken_bond_count(std::size_t k) const { return p_.broken[k]; }
+  std::uint32_t contact_count(std::size_t k) const;  // touching sphere-sphere and sphere-wall contacts
+  std::uint32_t bond_count(std::size_t k) const;     // intact bonds of particle k
+  const ParticleStore& particles() const { return p_; }
+
+  void set_radius(std::size_t k, double r);  // mass and inertia follow from the density (genesis)
+  void set_position(std::size_t k, const Vec3& x);
+  void set_velocity(std::size_t k, const Vec3& v);
+  void set_angular_velocity(std::size_t k, const Vec3& w);
+  void set_fixed(std::size_t k, bool fixed);  // a fixed particle keeps its velocities (moves with them)
+
+  // ---- walls ----
+  std::size_t add_wall(const Vec3& point, const Vec3& normal);  // normal: unit, towards the particles
+  std::size_t wall_count() const { return walls_.size(); }
+  const Wall& wall(std::size_t w) const { return walls_[w]; }
+  void set_wall_velocity(std::size_t w, const Vec3& v);
+  // Servo: the wall moves along its normal with speed gain * (target - F), |speed| <= max_speed, where F
+  // is the compressive normal force on it; target = stress * area for a stress target.
+  void set_wall_servo(std::size_t w, double target_force, double gain, double max_speed);
+  double wall_normal_force(std::size_t w) const { return walls_[w].normal_force(); }
+  const Vec3& wall_force(std::size_t w) const { return walls_[w].force; }
+  const Vec3& wall_position(std::size_t w) const { return walls_[w].point; }
+  const Vec3& wall_displacement(std::size_t w) const { return walls_[w].displacement; }
+
+  // ---- bonds ----
+  std::size_t bond_total() const { return bonds_.size(); }
+  std::size_t intact_bonds() const { return bonds_.intact; }
+  const BondStore& bonds() const { return bonds_; }
+  const std::vector<BreakEvent>& break_events() const { return events_; }
+  std::span<const BreakEvent> new_break_events();  // the events since the previous call
+
+  // ---- measures ----
+  // mean |net force| over free particles / mean force magnitude over touching contacts and intact bonds.
+  double unbalanced_force_ratio() const;
+  std::size_t touching_contacts() const;  // sphere-sphere + sphere-wall
+  EnergyBalance energy() const;
+
+  // Current positions and radii with the intact bonds (ids and strengths kept): for a new Simulation,
+  // e.g. bonding a packing made without bonds.
+  Specimen to_specimen() const;
+
+  // ---- checkpoint ----
+  // The complete state; restore it into a Simulation built from the same specimen and parameters
+  // (checked) and the run continues bitwise identically.
+  std::vector<std::uint8_t> save_state() const;
+  void restore_state(const std::vector<std::uint8_t>& blob);
+  void write_checkpoint(const std::string& path) const;
+  void read_checkpoint(const std::string& path);
+
+ private:
+  void kick_drift();
+  void move_walls();
+  bool needs_rebuild() const;
+  void rebuild();
+  void build_contact_csr();
+  void compute_forces();
+  void process_breaks();
+  void gather_kick(bool kick);
+  void update_critical_dt();
+  void check_dt(double dt) const;
+  [[noreturn]] void blow_up(std::size_t k) const;
+  template <class IO>
+  void transfer(IO& io);  // checkpoint fields (checkpoint.cpp)
+
+  SimulationParams params_;
+  std::unique_ptr<ContactLaw> contact_law_;
+  std::unique_ptr<BondLaw> bond_law_;
+  int threads_ = 1;
+  double skin_ = 0.0;
+  double dt_ = 0.0, dt_crit_ = 0.0, time_ = 0.0;
+  std::int64_t step_ = 0, rebuilds_ = 0;
+  bool rebuild_requested_ = true;
+  double max_speed_ = 0.0;
+  double max_moved_ = 0.0;   // largest particle drift since the last rebuild (kick_drift)
+  double rmin_ = 0.0;        // smallest radius (default blow-up bound)
+  std::uint64_t fingerprint_ = 0;  // of specimen + parameters, checked by restore_state
+
+  ParticleStore p_;
+  PairContacts c_, c_old_;
+  WallContacts wc_, wc_old_;
+  BondStore bonds_;
+  std::vector<Wall> walls_;
+  std::vector<BreakEvent> events_;
+  std::size_t events_seen_ = 0;
+  std::vector<Vec3> fdamp_;  // local damping force (alpha > 0)
+
+  // per-particle CSR lists in a fixed order: entry = 2 * index + (1 if the particle is the second body)
+  std::vector<std::uint32_t> ccsr_start_, ccsr_;
+  std::vector<std::uint32_t> bcsr_start_, bcsr_;
+  std::vector<std::uint32_t> wcsr_start_;
+  CellList cells_;
+  std::vector<std::uint32_t> new_i_, new_j_, fill_;
+
+  // deterministic per-chunk partial sums
+  struct ChunkSums {
+    double dashpot = 0, friction = 0, local = 0, moved = 0;
+    std::size_t failed = 0;
+    std::int64_t bad = -1;
+  };
+  std::vector<ChunkSums> csum_, wsum_, bsum_, psum_;
+  std::vector<double> ktr_, krot_;
+
+  // energy accumulators
+  double e_boundary_ = 0, e_dashpot_ = 0, e_friction_ = 0, e_local_ = 0, e_released_ = 0, e_initial_ = 0;
+};
+
+}  // namespace rockdem

@@ -1,0 +1,118 @@
+#pragma once
+// The engine's state, as structures of arrays (one std::vector per field, as waLBerla mesa_pd does).
+// Storage order is the engine's own (a canonical spatial order fixed at construction); stable particle
+// ids live in ParticleStore::id and are independent of it. Kernels read these arrays through plain
+// pointers and write per-contact or per-bond outputs only; a gather pass then sums per particle in a
+// fixed order, so results do not depend on thread count (no atomics on floating-point sums).
+#include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products
+
+#include <cstdint>
+#include <vector>
+
+namespace rockdem {
+
+using Vec3 = Eigen::Vector3d;
+
+struct ParticleStore {
+  std::vector<std::uint32_t> id;   // stable id (Specimen::id)
+  std::vector<Vec3> x, v, w;       // position, velocity, angular velocity
+  std::vector<Vec3> f, t;          // net force and torque of the last force evaluation
+  std::vector<double> r, m, inertia;
+  std::vector<std::uint8_t> fixed; // 1: velocities prescribed, not integrated
+  std::vector<std::uint32_t> broken;  // number of broken bonds of this particle
+  std::vector<Vec3> x_ref;         // positions at the last neighbour rebuild
+  std::vector<double> r_ref;       // radii at the last neighbour rebuild
+  std::size_t size() const { return x.size(); }
+};
+
+// Sphere-sphere contact candidates (pairs i < j closer than R_i + R_j + skin), sorted by (i, j).
+struct PairContacts {
+  std::vector<std::uint32_t> i, j;
+  std::vector<Vec3> hist;          // shear history, law-defined (linear: shear displacement)
+  std::vector<Vec3> f;             // force on i (j receives -f)
+  std::vector<Vec3> ti, tj;        // torques on i and j
+  std::vector<std::uint8_t> touching;
+  std::size_t size() const { return i.size(); }
+  void resize(std::size_t n) {
+    i.resize(n); j.resize(n); hist.resize(n); f.resize(n); ti.resize(n); tj.resize(n); touching.resize(n);
+  }
+};
+
+// Sphere-wall contact candidates, sorted by (particle, wall).
+struct WallContacts {
+  std::vector<std::uint32_t> p, wall;
+  std::vector<Vec3> hist, f, t;    // shear history; force and torque on the particle
+  std::vector<std::uint8_t> touching;
+  std::size_t size() const { return p.size(); }
+  void resize(std::size_t n) {
+    p.resize(n); wall.resize(n); hist.resize(n); f.resize(n); t.resize(n); touching.resize(n);
+  }
+};
+
+// Parallel bonds in canonical order (sorted by storage indices a < b).
+struct BondStore {
+  std::vector<std::uint32_t> a, b;     // storage indices
+  std::vector<std::uint32_t> spec;     // index in Specimen::bonds (the stable bond index)
+  std::vector<double> radius, area, inertia, polar, kn, ks;  // R-bar, A, I, J, kn-bar, ks-bar
+  std::vector<double> sigma_c, tau_c;  // strengths, Pa
+  std::vector<double> fn, mn;          // normal force (compression > 0) and twisting moment (on b)
+  std::vector<Vec3> fs, ms;            // shear force and bending moment (on b)
+  std::vector<Vec3> f, ta, tb;         // outputs: force on a, torques on a and b
+  std::vector<std::uint8_t> broken;
+  std::size_t intact = 0;
+  std::size_t size() const { return a.size(); }
+};
+
+// A rigid plane through `point` with unit `normal` pointing into the particles' side.
+struct Wall {
+  enum class Mode { Velocity, Servo };
+  Vec3 point = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();
+  Vec3 velocity = Vec3::Zero();
+  Vec3 displacement = Vec3::Zero();    // since the wall was added
+  Vec3 force = Vec3::Zero();           // force the particles exert on the wall (last step)
+  Vec3 force_prev = Vec3::Zero();      // previous step (trapezoidal boundary work)
+  Mode mode = Mode::Velocity;
+  double servo_target = 0.0;           // N, compressive normal force the servo drives to
+  double servo_gain = 0.0;             // m/s per N
+  double servo_max_speed = 0.0;        // m/s
+  double moved_since_rebuild = 0.0;    // m
+  // Compressive normal force on the wall (> 0 when particles push on it).
+  double normal_force() const { return -force.dot(normal); }
+};
+
+enum class BreakMode : std::uint8_t { Tensile, Shear };
+
+// One broken parallel bond (one acoustic-emission event in seed 000).
+struct BreakEvent {
+  double time = 0.0;
+  std::int64_t step = 0;
+  std::uint32_t bond = 0;              // index in Specimen::bonds
+  std::uint32_t a = 0, b = 0;          // particle ids
+  Vec3 point = Vec3::Zero();           // bond centre (middle of the gap between the spheres)
+  BreakMode mode = BreakMode::Tensile; // tensile when sigma_max / sigma_c >= tau_max / tau_c
+  Vec3 normal = Vec3::Zero();          // unit normal from a to b
+  double normal_force = 0.0;           // N, compression > 0
+  Vec3 shear_force = Vec3::Zero();     // N, on b
+  double twist_moment = 0.0;           // N m, on b
+  Vec3 bending_moment = Vec3::Zero();  // N m, on b
+  double sigma_max = 0.0, tau_max = 0.0;  // Pa, at failure
+  double strain_energy = 0.0;          // J held by the bond when it broke
+};
+
+// Energy balance (J). Input: work of the walls on the particles plus the initial mechanical energy.
+struct EnergyBalance {
+  double boundary_work = 0.0;
+  double kinetic_translational = 0.0, kinetic_rotational = 0.0;
+  double contact_strain = 0.0, bond_strain = 0.0;
+  double dashpot = 0.0, local_damping = 0.0, friction = 0.0, bond_released = 0.0;
+  double initial = 0.0;                // kinetic + strain energy at construction
+  double stored() const { return kinetic_translational + kinetic_rotational + contact_strain + bond_strain; }
+  double dissipated() const { return dashpot + local_damping + friction + bond_released; }
+  double closure_error() const { return initial + boundary_work - stored() - dissipated(); }
+  // |closure error| relative to the largest term of the balance (0 when nothing happened).
+  double relative_closure_error() const;
+};
+
+}  // namespace rockdem

@@ -1,0 +1,217 @@
+#pragma once
+// The contact kernel shared by all contact laws: kinematics of a sphere-sphere or sphere-wall contact,
+// the shear history rotated with the contact frame, Mohr-Coulomb slip, dashpots, torques. A law supplies
+// only its force-displacement relation through a small "Law" type (see linear.cpp for the model):
+//   struct Law {
+//     struct Pair { double kn, ks, cn, cs; };            // per-contact constants this step
+//     double mu, zeta; bool shear_damping;
+//     Pair pair(double D, double rstar, double mstar, double delta, bool wall) const;
+//     double normal_force(const Pair&, double delta) const;  // elastic normal force, repulsive > 0
+//     void add_shear(Vec3& hist, const Vec3& dus, const Pair&) const;  // incremental shear update
+//     Vec3 shear_force(const Vec3& hist, const Pair&) const;          // elastic shear force on j
+//     void set_shear_force(Vec3& hist, const Vec3& fs, const Pair&) const;  // after a slip
+//   };
+// Template flags make a scene pay only for what it uses: Shear (mu > 0), Slip (mu finite), Rot (rotation).
+#include <cmath>
+
+#include "model/contact_law.h"
+
+namespace rockdem::kernel {
+
+// Rotate a tangential vector u with the contact frame: remove its component along the new normal n and
+// turn it about n by the angle phi (the mean spin of the two bodies about n times dt), keeping its length.
+// This is the first-order frame rotation of PFC's incremental shear update (Potyondy & Cundall 2004).
+inline void rotate_tangential(Vec3& u, const Vec3& n, double phi) {
+  const double len2 = u.squaredNorm();
+  if (len2 == 0.0) return;
+  Vec3 ut = u - u.dot(n) * n;
+  if (phi != 0.0) ut += phi * n.cross(ut);
+  const double l2 = ut.squaredNorm();
+  u = l2 > 0.0 ? Vec3(ut * std::sqrt(len2 / l2)) : Vec3(Vec3::Zero());
+}
+
+// Shear and normal response of one touching contact, given its kinematics. Returns the force on body j
+// (the second body; the wall for sphere-wall contacts is body i). vrel: velocity of j relative to i at
+// the contact point. phi: frame spin angle about n this step.
+template <class Law, bool Shear, bool Slip>
+inline Vec3 contact_force(const Law& law, const typename Law::Pair& pc, double delta, const Vec3& n,
+                          const Vec3& vrel, double phi, Vec3& hist, bool was_touching, double dt,
+                          bool energy, ContactDissipation& diss) {
+  const double vn = vrel.dot(n);
+  const double fe = law.normal_force(pc, delta);
+  // Normal: elastic spring plus dashpot on the normal relative velocity (seed 000 Fig. 1a). The dashpot
+  // may pull (full viscous model), so that e = exp(-zeta pi / sqrt(1 - zeta^2)) holds exactly.
+  Vec3 fj = (fe - pc.cn * vn) * n;
+  if (energy) diss.dashpot += pc.cn * vn * vn * dt;
+  if constexpr (Shear) {
+    const Vec3 vt = vrel - vn * n;
+    if (was_touching) {
+      rotate_tangential(hist, n, phi);
+    } else {
+      hist.setZero();
+    }
+    law.add_shear(hist, vt * dt, pc);
+    Vec3 fs = law.shear_force(hist, pc);
+    bool sliding = false;
+    if constexpr (Slip) {
+      // Mohr-Coulomb: |Fs| <= mu Fn with the elastic normal force (seed 000 Fig. 1a).
+      const double limit = law.mu * std::max(fe, 0.0);
+      const double fs2 = fs.squaredNorm();
+      if (fs2 > limit * limit) {
+        const double fsn = std::sqrt(fs2);
+        const Vec3 fs_lim = fs * (limit / fsn);
+        // Work of friction: the slip is the shear-spring release (|Fs| - limit) / ks at force limit.
+        if (energy && pc.ks > 0.0) diss.friction += limit * (fsn - limit) / pc.ks;
+        fs = fs_lim;
+        law.set_shear_force(hist, fs, pc);
+        sliding = true;
+      }
+    }
+    fj += fs;
+    if (!sliding && pc.cs > 0.0) {
+      fj -= pc.cs * vt;
+      if (energy) diss.dashpot += pc.cs * vt.squaredNorm() * dt;
+    }
+  }
+  return fj;
+}
+
+template <class Law, bool Shear, bool Slip, bool Rot>
+void pair_loop(const Law& law, const ParticleStore& p, PairContacts& c, std::size_t begin, std::size_t end,
+               const ContactStepInfo& info, ContactDissipation& diss) {
+  const Vec3* x = p.x.data();
+  const Vec3* v = p.v.data();
+  const Vec3* w = p.w.data();
+  const double* r = p.r.data();
+  const double* m = p.m.data();
+  const double dt = info.dt;
+  for (std::size_t k = begin; k < end; ++k) {
+    const std::uint32_t i = c.i[k], j = c.j[k];
+    const Vec3 d = x[j] - x[i];
+    const double dist2 = d.squaredNorm();
+    const double rsum = r[i] + r[j];
+    if (dist2 >= rsum * rsum) {
+      if (c.touching[k]) {
+        c.touching[k] = 0;
+        c.f[k].setZero();
+        c.ti[k].setZero();
+        c.tj[k].setZero();
+        c.hist[k].setZero();
+      }
+      continue;
+    }
+    const double dist = std::sqrt(dist2);
+    const Vec3 n = d / dist;
+    const double delta = rsum - dist;
+    // Contact point in the middle of the overlap: arms from the two centres.
+    const Vec3 arm_i = (r[i] - 0.5 * delta) * n;
+    const Vec3 arm_j = arm_i - d;
+    Vec3 vrel = v[j] - v[i];
+    double phi = 0.0;
+    if constexpr (Rot) {
+      vrel += w[j].cross(arm_j) - w[i].cross(arm_i);
+      phi = 0.5 * (w[i] + w[j]).dot(n) * dt;
+    }
+    const double mstar = m[i] * m[j] / (m[i] + m[j]);
+    // D = mean diameter of the pair (seed 001: Kn = pi D E / 4); R* = Ri Rj / (Ri + Rj).
+    const auto pc = law.pair(rsum, r[i] * r[j] / rsum, mstar, delta, false);
+    const Vec3 fj = contact_force<Law, Shear, Slip>(law, pc, delta, n, vrel, phi, c.hist[k], c.touching[k] != 0,
+                                                    dt, info.energy, diss);
+    c.touching[k] = 1;
+    c.f[k] = -fj;
+    if constexpr (Rot) {
+      c.ti[k] = arm_i.cross(-fj);
+      c.tj[k] = arm_j.cross(fj);
+    }
+  }
+}
+
+template <class Law, bool Shear, bool Slip, bool Rot>
+void wall_loop(const Law& law, const ParticleStore& p, const std::vector<Wall>& walls, WallContacts& c,
+               std::size_t begin, std::size_t end, const ContactStepInfo& info, ContactDissipation& diss) {
+  const double dt = info.dt;
+  for (std::size_t k = begin; k < end; ++k) {
+    const std::uint32_t i = c.p[k];
+    const Wall& wl = walls[c.wall[k]];
+    const double h = (p.x[i] - wl.point).dot(wl.normal);  // centre height above the wall
+    const double delta = p.r[i] - h;
+    if (delta <= 0.0) {
+      if (c.touching[k]) {
+        c.touching[k] = 0;
+        c.f[k].setZero();
+        c.t[k].setZero();
+        c.hist[k].setZero();
+      }
+      continue;
+    }
+    // Body i = the wall, body j = the sphere; n points from the wall to the sphere.
+    const Vec3& n = wl.normal;
+    const Vec3 arm = -h * n;  // from the sphere centre to its contact point on the wall plane
+    Vec3 vrel = p.v[i] - wl.velocity;
+    double phi = 0.0;
+    if constexpr (Rot) {
+      vrel += p.w[i].cross(arm);
+      phi = 0.5 * p.w[i].dot(n) * dt;
+    }
+    // Ball-wall: D = the ball's diameter, R* = R, m* = m.
+    const auto pc = law.pair(2.0 * p.r[i], p.r[i], p.m[i], delta, true);
+    const Vec3 fj = contact_force<Law, Shear, Slip>(law, pc, delta, n, vrel, phi, c.hist[k], c.touching[k] != 0,
+                                                    dt, info.energy, diss);
+    c.touching[k] = 1;
+    c.f[k] = fj;
+    if constexpr (Rot) c.t[k] = arm.cross(fj);
+  }
+}
+
+// Pick the template instance for the scene's flags (pay only for what is used).
+template <class Law>
+void dispatch_pairs(const Law& law, const ParticleStore& p, PairContacts& c, std::size_t b, std::size_t e,
+                    const ContactStepInfo& info, ContactDissipation& diss) {
+  const bool shear = law.mu > 0.0, slip = std::isfinite(law.mu);
+  if (!shear) {
+    if (info.rotation) pair_loop<Law, false, false, true>(law, p, c, b, e, info, diss);
+    else pair_loop<Law, false, false, false>(law, p, c, b, e, info, diss);
+  } else if (slip) {
+    if (info.rotation) pair_loop<Law, true, true, true>(law, p, c, b, e, info, diss);
+    else pair_loop<Law, true, true, false>(law, p, c, b, e, info, diss);
+  } else {
+    if (info.rotation) pair_loop<Law, true, false, true>(law, p, c, b, e, info, diss);
+    else pair_loop<Law, true, false, false>(law, p, c, b, e, info, diss);
+  }
+}
+
+template <class Law>
+void dispatch_walls(const Law& law, const ParticleStore& p, const std::vector<Wall>& walls, WallContacts& c,
+                    std::size_t b, std::size_t e, const ContactStepInfo& info, ContactDissipation& diss) {
+  const bool shear = law.mu > 0.0, slip = std::isfinite(law.mu);
+  if (!shear) {
+    if (info.rotation) wall_loop<Law, false, false, true>(law, p, walls, c, b, e, info, diss);
+    else wall_loop<Law, false, false, false>(law, p, walls, c, b, e, info, diss);
+  } else if (slip) {
+    if (info.rotation) wall_loop<Law, true, true, true>(law, p, walls, c, b, e, info, diss);
+    else wall_loop<Law, true, true, false>(law, p, walls, c, b, e, info, diss);
+  } else {
+    if (info.rotation) wall_loop<Law, true, false, true>(law, p, walls, c, b, e, info, diss);
+    else wall_loop<Law, true, false, false>(law, p, walls, c, b, e, info, diss);
+  }
+}
+
+// A ContactLaw implemented by a Law type through the shared kernel; a law's .cpp derives from this.
+template <class Law>
+class KernelContactLaw : public ContactLaw {
+ public:
+  explicit KernelContactLaw(const Law& law) : law_(law) {}
+  void pairs(const ParticleStore& p, PairContacts& c, std::size_t b, std::size_t e, const ContactStepInfo& info,
+             ContactDissipation& diss) const override {
+    dispatch_pairs(law_, p, c, b, e, info, diss);
+  }
+  void walls(const ParticleStore& p, const std::vector<Wall>& walls, WallContacts& c, std::size_t b,
+             std::size_t e, const ContactStepInfo& info, ContactDissipation& diss) const override {
+    dispatch_walls(law_, p, walls, c, b, e, info, diss);
+  }
+
+ protected:
+  Law law_;
+};
+
+}  // namespace rockdem::kernel

@@ -1,0 +1,57 @@
+#pragma once
+// Contact laws: the interface the engine calls, and the registry (model/registry.cpp) that maps a scene
+// keyword to a law. One law is one file pair named after its keyword (linear.{h,cpp},
+// hertz_mindlin.{h,cpp}); adding a law is that file pair plus one line in registry.cpp.
+// A law computes, for a range of contact candidates, the force and torques of each contact and writes
+// them into the per-contact outputs; it never touches per-particle sums (the engine gathers them).
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/params.h"
+#include "engine/state.h"
+
+namespace rockdem {
+
+// What a kernel needs besides the arrays.
+struct ContactStepInfo {
+  double dt = 0.0;
+  bool rotation = true;
+  bool energy = true;  // accumulate dissipation
+};
+
+// Energy dissipated by one range of contacts during one step (J).
+struct ContactDissipation {
+  double dashpot = 0.0;
+  double friction = 0.0;
+};
+
+// Translational (normal) and shear stiffness of one contact, for the critical time step (N/m).
+struct ContactStiffness {
+  double kn = 0.0;
+  double ks = 0.0;
+};
+
+class ContactLaw {
+ public:
+  virtual ~ContactLaw() = default;
+  virtual std::string name() const = 0;
+  // Sphere-sphere contacts c in [begin, end).
+  virtual void pairs(const ParticleStore& p, PairContacts& c, std::size_t begin, std::size_t end,
+                     const ContactStepInfo& info, ContactDissipation& diss) const = 0;
+  // Sphere-wall contacts c in [begin, end).
+  virtual void walls(const ParticleStore& p, const std::vector<Wall>& walls, WallContacts& c,
+                     std::size_t begin, std::size_t end, const ContactStepInfo& info,
+                     ContactDissipation& diss) const = 0;
+  // Stiffness of a contact between radii ri and rj (rj <= 0: a wall), for the critical time step.
+  virtual ContactStiffness stiffness(double ri, double rj) const = 0;
+  // Elastic energy held by a contact with overlap delta > 0 and shear history hist (rj <= 0: a wall).
+  virtual double strain_energy(double delta, double ri, double rj, const Vec3& hist) const = 0;
+};
+
+// The law named by params.law; an unknown name throws std::invalid_argument listing the known ones.
+std::unique_ptr<ContactLaw> make_contact_law(const ContactParams& params);
+std::vector<std::string> contact_law_names();
+
+}  // namespace rockdem

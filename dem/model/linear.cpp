@@ -1,0 +1,57 @@
+// Contact law "linear" (seed 000 Fig. 1a, seed 001).
+#include "model/linear.h"
+
+#include <cmath>
+
+#include "model/contact_kernel.h"
+
+namespace rockdem {
+namespace {
+
+struct LinearLaw {
+  struct Pair {
+    double kn, ks, cn, cs;
+  };
+  double kn_per_diameter;  // pi E / 4: Kn = pi D E / 4 (seed 001), D = the pair's mean diameter
+  double ks_ratio;         // Ks / Kn (seed 001: 0.2)
+  double mu, zeta;
+  bool shear_damping;
+
+  Pair pair(double D, double /*rstar*/, double mstar, double /*delta*/, bool /*wall*/) const {
+    const double kn = kn_per_diameter * D;
+    const double ks = ks_ratio * kn;
+    // Critical damping 2 sqrt(m* k) times the damping ratio (from the restitution coefficient).
+    const double cn = 2.0 * zeta * std::sqrt(mstar * kn);
+    const double cs = shear_damping ? 2.0 * zeta * std::sqrt(mstar * ks) : 0.0;
+    return {kn, ks, cn, cs};
+  }
+  double normal_force(const Pair& p, double delta) const { return p.kn * delta; }
+  // The history is the incremental shear displacement u_s (rotated with the frame by the kernel).
+  void add_shear(Vec3& hist, const Vec3& dus, const Pair& /*p*/) const { hist += dus; }
+  Vec3 shear_force(const Vec3& hist, const Pair& p) const { return -p.ks * hist; }
+  void set_shear_force(Vec3& hist, const Vec3& fs, const Pair& p) const { hist = -fs / p.ks; }
+};
+
+class LinearContact final : public kernel::KernelContactLaw<LinearLaw> {
+ public:
+  using KernelContactLaw::KernelContactLaw;
+  std::string name() const override { return "linear"; }
+  ContactStiffness stiffness(double ri, double rj) const override {
+    const auto p = law_.pair(rj > 0.0 ? ri + rj : 2.0 * ri, 0.0, 1.0, 0.0, rj <= 0.0);
+    return {p.kn, law_.mu > 0.0 ? p.ks : 0.0};
+  }
+  double strain_energy(double delta, double ri, double rj, const Vec3& hist) const override {
+    const auto p = law_.pair(rj > 0.0 ? ri + rj : 2.0 * ri, 0.0, 1.0, delta, rj <= 0.0);
+    const double shear = law_.mu > 0.0 ? 0.5 * p.ks * hist.squaredNorm() : 0.0;
+    return 0.5 * p.kn * delta * delta + shear;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<ContactLaw> make_linear_contact(const ContactParams& c) {
+  const LinearLaw law{M_PI * c.youngs_modulus / 4.0, c.stiffness_ratio, c.friction, c.zeta(), c.shear_damping};
+  return std::make_unique<LinearContact>(law);
+}
+
+}  // namespace rockdem

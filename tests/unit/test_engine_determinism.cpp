@@ -1,0 +1,152 @@
+// Bitwise reproducibility: the same run with 1 and 2 threads, with the particles renumbered and stored
+// in another order, and continued from a checkpoint gives identical bits (no tolerance: the engine
+// gathers per particle in a fixed order and never uses floating-point atomics).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+#include <map>
+
+#include "engine/lattice.h"
+#include "engine/simulation.h"
+
+namespace rockdem {
+namespace {
+
+Specimen test_specimen() {
+  LatticeOptions o;
+  o.nx = 5;
+  o.ny = 5;
+  o.nz = 8;
+  o.position_jitter = 0.002;
+  o.radius_jitter = 0.02;
+  o.bond_gap = 0.05;
+  o.seed = 7;
+  return make_lattice(o);
+}
+
+SimulationParams test_params(int threads) {
+  SimulationParams p;
+  p.integration.threads = threads;
+  p.integration.local_damping = 0.1;
+  return p;
+}
+
+// Platens below and above the column; the top one moves down fast enough to break bonds.
+void add_platens(Simulation& sim, const Specimen& s) {
+  sim.add_wall(s.box.lo, Vec3::UnitZ());
+  const auto top = sim.add_wall(s.box.hi, -Vec3::UnitZ());
+  sim.set_wall_velocity(top, Vec3(0, 0, -5.0));
+}
+
+bool same(const Vec3& a, const Vec3& b) { return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0; }
+bool same(double a, double b) { return std::memcmp(&a, &b, sizeof(double)) == 0; }
+
+struct Snapshot {
+  std::map<std::uint32_t, std::array<Vec3, 4>> by_id;  // x, v, w, f
+  std::vector<std::tuple<std::int64_t, std::uint32_t, std::uint32_t, double, double>> events;
+  EnergyBalance energy;
+  Vec3 wall_force;
+};
+
+Snapshot snapshot(const Simulation& sim) {
+  Snapshot s;
+  for (std::size_t k = 0; k < sim.size(); ++k)
+    s.by_id[sim.id(k)] = {sim.position(k), sim.velocity(k), sim.angular_velocity(k), sim.force(k)};
+  for (const auto& e : sim.break_events())
+    s.events.emplace_back(e.step, std::min(e.a, e.b), std::max(e.a, e.b), e.normal_force, e.strain_energy);
+  std::sort(s.events.begin(), s.events.end());
+  s.energy = sim.energy();
+  s.wall_force = sim.wall_force(1);
+  return s;
+}
+
+void expect_identical(const Snapshot& a, const Snapshot& b, const std::map<std::uint32_t, std::uint32_t>* idmap) {
+  ASSERT_EQ(a.by_id.size(), b.by_id.size());
+  std::size_t differing = 0;
+  for (const auto& [id, va] : a.by_id) {
+    const auto& vb = b.by_id.at(idmap ? idmap->at(id) : id);
+    for (int q = 0; q < 4; ++q) differing += same(va[q], vb[q]) ? 0 : 1;
+  }
+  EXPECT_EQ(differing, 0u);
+  EXPECT_TRUE(same(a.wall_force, b.wall_force));
+  EXPECT_TRUE(same(a.energy.dashpot, b.energy.dashpot));
+  EXPECT_TRUE(same(a.energy.boundary_work, b.energy.boundary_work));
+  EXPECT_TRUE(same(a.energy.local_damping, b.energy.local_damping));
+  EXPECT_TRUE(same(a.energy.friction, b.energy.friction));
+  ASSERT_EQ(a.events.size(), b.events.size());
+  if (!idmap) {
+    EXPECT_EQ(a.events, b.events);
+  }
+}
+
+constexpr int kSteps = 1500;
+
+TEST(EngineDeterminism, OneAndTwoThreadsBitwiseIdentical) {
+  const auto s = test_specimen();
+  Snapshot snaps[2];
+  for (int t = 1; t <= 2; ++t) {
+    Simulation sim(s, test_params(t));
+    add_platens(sim, s);
+    sim.step(kSteps);
+    snaps[t - 1] = snapshot(sim);
+  }
+  ASSERT_GT(snaps[0].events.size(), 0u) << "the test should break bonds to cover the break path";
+  expect_identical(snaps[0], snaps[1], nullptr);
+}
+
+TEST(EngineDeterminism, RenumberedSpecimenBitwiseIdentical) {
+  const auto s = test_specimen();
+  // Renumber: new id = 5000 - old id, particles stored in reverse order, bonds reversed and flipped.
+  Specimen r = s;
+  std::map<std::uint32_t, std::uint32_t> idmap;
+  const std::size_t n = s.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    r.id[k] = 5000 - s.id[n - 1 - k];
+    r.position[k] = s.position[n - 1 - k];
+    r.radius[k] = s.radius[n - 1 - k];
+    idmap[s.id[n - 1 - k]] = r.id[k];
+  }
+  std::reverse(r.bonds.begin(), r.bonds.end());
+  for (auto& b : r.bonds) {
+    const std::uint32_t a = idmap.at(b.a), c = idmap.at(b.b);
+    b.a = c;
+    b.b = a;
+  }
+  Simulation a(s, test_params(2)), b(r, test_params(2));
+  add_platens(a, s);
+  add_platens(b, r);
+  a.step(kSteps);
+  b.step(kSteps);
+  const auto sa = snapshot(a), sb = snapshot(b);
+  ASSERT_GT(sa.events.size(), 0u);
+  expect_identical(sa, sb, &idmap);
+}
+
+TEST(EngineCheckpoint, RestoredRunContinuesBitwise) {
+  const auto s = test_specimen();
+  Simulation a(s, test_params(2));
+  add_platens(a, s);
+  a.step(kSteps / 2);
+  const auto blob = a.save_state();
+  const auto events_at_save = a.break_events().size();
+  a.step(kSteps / 2);
+  Simulation b(s, test_params(1));
+  add_platens(b, s);
+  b.restore_state(blob);
+  EXPECT_EQ(b.break_events().size(), events_at_save);
+  b.step(kSteps / 2);
+  EXPECT_EQ(a.step_count(), b.step_count());
+  EXPECT_TRUE(same(a.time(), b.time()));
+  const auto sa = snapshot(a), sb = snapshot(b);
+  EXPECT_GT(sa.events.size(), events_at_save);
+  expect_identical(sa, sb, nullptr);
+  // A checkpoint of another specimen is refused.
+  auto other = s;
+  other.radius[0] *= 0.99;
+  Simulation c(other, test_params(1));
+  EXPECT_THROW(c.restore_state(blob), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace rockdem
