@@ -40,7 +40,9 @@ void assign_bond_strengths(std::span<BondSpec> bonds, const StrengthModel& model
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(bonds.size());
 #pragma omp parallel
   {
-    GslRng rng(gsl_rng_alloc(gsl_rng_mt19937));
+    // Tausworthe taus2 (L'Ecuyer 1996): simulation quality, and seeding costs 20 ns against 5 us for MT19937,
+    // which matters with one stream per bond.
+    GslRng rng(gsl_rng_alloc(gsl_rng_taus2));
 #pragma omp for schedule(static)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       BondSpec& b = bonds[static_cast<std::size_t>(i)];

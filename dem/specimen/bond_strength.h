@@ -7,7 +7,7 @@
 // the truncated window [40, 60] MPa is then centred on that mean. Truncation moves the mean to 50.54 MPa (sd 5.38 MPa)
 // (docs/architecture.md; MeanOf::Truncated solves the scale for a truncated mean of exactly 50 MPa instead).
 //
-// Each bond draws from its own MT19937 stream seeded with bond_stream_seed(seed, a, b) (seeding.h): its
+// Each bond draws from its own GSL taus2 stream seeded with bond_stream_seed(seed, a, b) (seeding.h): its
 // strengths depend only on the scene seed and the two particle ids, not on bond order or thread count.
 #include "specimen/distribution.h"
 #include "specimen/specimen.h"

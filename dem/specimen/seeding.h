@@ -26,7 +26,7 @@ constexpr std::uint64_t derive_seed(std::uint64_t scene_seed, StreamTag tag) {
 
 // Seed of the stream of the bond {a, b} (unordered): the pair (min, max) packed into one 64-bit key is
 // injective, and mix64 is a bijection, so distinct bonds of one scene get distinct 64-bit seeds.
-// GSL's generators keep only the low 32 bits of a seed (mt19937_set masks it), so two of N bonds share a
+// GSL's generators keep only 32 bits of a seed (taus2 and mt19937 seed from s mod 2^32), so two of N bonds share a
 // stream with probability about N^2 / 2^33 (0.1 for 30 000 bonds): such a pair gets equal strengths,
 // which is harmless for the statistics.
 constexpr std::uint64_t bond_stream_seed(std::uint64_t scene_seed, std::uint32_t a, std::uint32_t b) {

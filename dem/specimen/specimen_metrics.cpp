@@ -79,7 +79,11 @@ double sphere_box_volume(const Vec3& c, double r, const Box& box) {
   for (double x : {lo.x(), hi.x()})
     for (double y : {lo.y(), hi.y()}) add_kink(x * x + y * y);
   std::sort(points.begin(), points.end());
-  points.erase(std::unique(points.begin(), points.end()), points.end());
+  // Merge kinks closer than 1e-9 r (two edges at the same distance give the same kink up to round-off;
+  // a sliver of an interval between them would stall the quadrature).
+  points.erase(std::unique(points.begin(), points.end(), [r](double a, double b) { return b - a < 1e-9 * r; }),
+               points.end());
+  points.back() = z1;
 
   Slice slice{r, 0.0, lo.x(), hi.x(), lo.y(), hi.y()};
   gsl_function fn{&slice_area, &slice};
