@@ -6,10 +6,18 @@
 
 #include "rockdem/version.h"
 
+// One function per subcommand file (dem/app/<name>.cpp), registered below.
+namespace rockdem::app {
+void add_schema_command(CLI::App& app);
+void add_check_command(CLI::App& app);
+}  // namespace rockdem::app
+
 int main(int argc, char** argv) {
   CLI::App app{"rockdem: bonded-particle DEM for rock under uniaxial and cyclic compression"};
   app.set_version_flag("--version", fmt::format("rockdem {} ({})", rockdem::kVersion, rockdem::kGitRevision));
   app.require_subcommand(0, 1);
+  rockdem::app::add_schema_command(app);
+  rockdem::app::add_check_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,41 @@
+// rockdem check SCENE: validate a scene (exit status 2 and one message on the first problem) and print
+// what it implies before anything runs: counts, time step, steps, memory.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "io/scene.h"
+#include "io/scene_estimate.h"
+
+namespace rockdem::app {
+
+void add_check_command(CLI::App& app) {
+  struct Options {
+    std::string scene;
+    std::vector<std::string> overrides;
+    bool resolved = false;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("check", "Validate a scene and print what it implies (nothing is run or written)");
+  cmd->add_option("scene", opt->scene, "scene file (TOML)")->required();
+  cmd->add_option("--set", opt->overrides, "override a key: --set dotted.key=value (repeatable)")->allow_extra_args(false);
+  cmd->add_flag("--resolved", opt->resolved, "also print the resolved scene (defaults filled in) as TOML");
+  cmd->callback([opt] {
+    try {
+      const Scene s = load_scene(opt->scene, opt->overrides);
+      fmt::print("{}: valid ({} keys given, the rest defaults)\n", s.path, s.given_keys.size());
+      fmt::print("{}", format_estimate(estimate_scene(s)));
+      fmt::print("  run time: measured by the engine (rockdem bench gives particle-steps per second)\n");
+      if (opt->resolved) fmt::print("\n{}", s.resolved_toml());
+    } catch (const SceneError& e) {
+      fmt::print(stderr, "rockdem: {}\n", e.format());
+      throw CLI::RuntimeError(2);
+    }
+  });
+}
+
+}  // namespace rockdem::app

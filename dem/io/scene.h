@@ -1,0 +1,192 @@
+#pragma once
+// The scene: what a run is asked to do, as typed plain data in SI units, one struct per TOML section.
+// Every key is declared once in the schema table (io/schema.h) with its type, unit, range, default and
+// description; load_scene() fills these structs from a TOML file plus command-line overrides, checks
+// every value and the contradictions between them, and throws SceneError (one message naming file, line,
+// key, what was given and what was expected) on the first problem. Nothing is written by the parser.
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rockdem {
+
+// ---------------------------------------------------------------------------------------------- errors
+// One clear message about one problem in a scene. `file` is the scene path, or "--set" for a
+// command-line override, or "(schema default)"; line and column are 1-based, 0 when unknown.
+class SceneError : public std::runtime_error {
+ public:
+  SceneError(std::string file, int line, int column, std::string key, std::string given, std::string expected,
+             std::string hint = {});
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  int column() const { return column_; }
+  const std::string& key() const { return key_; }
+  const std::string& given() const { return given_; }
+  const std::string& expected() const { return expected_; }
+  const std::string& hint() const { return hint_; }
+  // "FILE:LINE:COL: key 'K': given G; expected E (did you mean ...?)" on one line.
+  std::string format() const;
+
+ private:
+  std::string file_;
+  int line_;
+  int column_;
+  std::string key_;
+  std::string given_;
+  std::string expected_;
+  std::string hint_;
+};
+
+// ------------------------------------------------------------------------------------------- sections
+enum class Packing { SimpleCubic, Fcc, Hcp, RandomDense };
+enum class SizeDistribution { Uniform, TruncatedNormal };
+enum class ContactLaw { Linear, HertzMindlin };
+enum class BondLaw { ParallelBond };
+enum class StrengthLaw { Normal, Weibull };
+enum class ShearStrengthMode { Ratio, Distribution };
+enum class Protocol { Monotonic, Cyclic };
+enum class TargetKind { Absolute, Fraction };
+
+// The prism and how it is filled. Genesis (dem/specimen) reads this; specimen.file reuses a stored one.
+struct SpecimenParams {
+  double length = 0.0;          // m, L along x
+  double width = 0.0;           // m, B along y
+  double height = 0.0;          // m, H along z (the load axis)
+  Packing packing = Packing::RandomDense;
+  double mean_diameter = 0.0;   // m, D
+  SizeDistribution size_distribution = SizeDistribution::TruncatedNormal;
+  double size_std = 0.25;       // -, standard deviation of d/D (truncated_normal only)
+  double size_min = 0.8;        // -, smallest d/D (seed 001: 0.8 D)
+  double size_max = 1.2;        // -, largest d/D (seed 001: 1.2 D)
+  double target_porosity = 0.38;  // -, random_dense only (regular packings fix their own)
+  std::uint64_t seed = 1;
+  std::string file;             // a specimen HDF5 file to reuse (resolved path), empty: generate
+};
+
+struct MaterialParams {
+  double density = 0.0;         // kg/m^3
+  double youngs_modulus = 0.0;  // Pa, particle modulus E; Kn = pi D E / 4 (seed 001)
+  double friction = 0.5;        // -, Coulomb coefficient mu
+  std::optional<double> restitution;    // -, e; converted to a damping ratio (see damping_ratio())
+  std::optional<double> damping_ratio;  // -, zeta of the normal dashpot, when given directly
+  double ks_over_kn = 0.2;      // -, Ks / Kn (seed 001)
+  ContactLaw contact_law = ContactLaw::Linear;
+  double poisson_ratio = 0.25;  // -, particle Poisson ratio (hertz_mindlin only)
+
+  // zeta = -ln e / sqrt(pi^2 + ln^2 e) for a linear spring-dashpot (VALIDATION_NOTES "Time step").
+  double resolved_damping_ratio() const;
+};
+
+// One strength distribution (tensile, or shear when it has its own). Values in Pa.
+struct StrengthDistributionParams {
+  StrengthLaw law = StrengthLaw::Weibull;
+  double mean = 0.0;                 // Pa
+  std::optional<double> std_dev;     // Pa, normal only
+  std::optional<double> shape;       // -, Weibull modulus m, weibull only
+  double window_min = 0.8;           // -, lower truncation bound as a fraction of the mean
+  double window_max = 1.2;           // -, upper truncation bound as a fraction of the mean
+};
+
+struct BondParams {
+  bool enabled = true;
+  BondLaw law = BondLaw::ParallelBond;
+  double radius_multiplier = 1.0;    // -, lambda-bar (Potyondy & Cundall 2004)
+  double modulus = 0.0;              // Pa, E-bar
+  double stiffness_ratio = 5.0;      // -, kappa-bar = kn-bar / ks-bar
+  double gap_tolerance = 0.05;       // -, bond pairs whose surface gap <= tol * min(Ra, Rb)
+  StrengthDistributionParams tensile;
+  ShearStrengthMode shear_mode = ShearStrengthMode::Ratio;
+  double shear_ratio = 2.5;          // -, tau_c = ratio * sigma_c (seed 001)
+  StrengthDistributionParams shear;  // used when shear_mode == Distribution
+};
+
+struct CyclicParams {
+  std::vector<double> targets;       // Pa, or fractions of reference_strength (see kind)
+  TargetKind kind = TargetKind::Fraction;
+  std::optional<double> reference_strength;  // Pa
+  double holding_stress = 1.0e6;     // Pa, unload down to this stress (keeps the platens in contact)
+  double load_speed = 0.0;           // m/s (default: loading.platen_speed)
+  double unload_speed = 0.0;         // m/s (default: loading.platen_speed)
+  double reload_speed = 0.0;         // m/s (default: load_speed)
+  bool to_failure = true;            // after the last cycle, load monotonically to the stop criterion
+
+  // The targets in Pa (fractions multiplied by the reference strength).
+  std::vector<double> target_stresses() const;
+};
+
+struct LoadingParams {
+  Protocol protocol = Protocol::Monotonic;
+  double platen_speed = 0.03;        // m/s, top platen (seed 001 Table 1); bottom platen fixed
+  double strain_limit = 0.02;        // -, stop at this axial strain
+  double post_peak_fraction = 0.8;   // -, stop when stress < fraction * peak after the peak
+  CyclicParams cyclic;
+};
+
+struct MeasurementParams {
+  double area_beta = 1.0;            // -, A_e = (L - beta D)(B - beta D) (seed 001)
+  int particles_per_face = 6;        // measurement particles on each vertical face (seed 001)
+  double series_interval = 2.0e-5;   // s of simulated time between series rows
+  double modulus_fit_from = 0.1;     // -, Young's modulus fit from this fraction of the peak stress
+  double modulus_fit_to = 0.5;       // -, ... to this fraction (pre-peak part of the curve)
+
+  double effective_area(double length, double width, double mean_diameter) const {
+    return (length - area_beta * mean_diameter) * (width - area_beta * mean_diameter);
+  }
+};
+
+struct OutputParams {
+  std::string directory = "results";  // resolved against the working directory
+  bool hdf5 = true;
+  bool xdmf = true;
+  bool figures = true;
+  double snapshot_interval = 2.0e-3;  // s of simulated time between snapshots
+  double flush_interval = 30.0;       // s of wall time between HDF5 flushes
+  double progress_interval = 2.0;     // s of wall time between progress lines (not on a terminal)
+};
+
+struct NumericsParams {
+  double safety_factor = 0.3;         // -, dt = safety * dt_crit
+  std::optional<double> fixed_dt;     // s, overrides the automatic step
+  double local_damping = 0.7;         // -, alpha of local (non-viscous) damping
+  int threads = 0;                    // 0: all available (OpenMP default)
+  double verlet_skin = 0.05;          // -, skin as a fraction of the mean diameter
+};
+
+// Where a value came from: file and 1-based line/column, "--set" for overrides, "(schema default)".
+struct SourceLocation {
+  std::string file;
+  int line = 0;
+  int column = 0;
+};
+
+struct Scene {
+  SpecimenParams specimen;
+  MaterialParams material;
+  BondParams bonds;
+  LoadingParams loading;
+  MeasurementParams measurement;
+  OutputParams output;
+  NumericsParams numerics;
+
+  // Provenance: the scene text exactly as read, the overrides, and which keys were given.
+  std::string path;                    // the scene file as given
+  std::string text;                    // its bytes as read
+  std::vector<std::string> overrides;  // "key=value" from the command line, in order
+  std::set<std::string> given_keys;    // keys set by the file or an override (the rest are defaults)
+
+  bool given(const std::string& key) const { return given_keys.count(key) != 0; }
+  // The fully resolved scene (defaults filled in) as TOML text; parsing it gives the same Scene.
+  std::string resolved_toml() const;
+};
+
+// Parses and checks a scene file; `overrides` are "dotted.key=value" strings (the value is TOML, or a
+// bare word taken as a string). Throws SceneError on the first problem. Writes nothing.
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+// The same from text in memory (`path` names it in messages; relative specimen files resolve against
+// its directory).
+Scene parse_scene(const std::string& text, const std::string& path, const std::vector<std::string>& overrides = {});
+
+}  // namespace rockdem

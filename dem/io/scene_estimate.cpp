@@ -1,0 +1,108 @@
+#include "io/scene_estimate.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace rockdem {
+
+namespace {
+
+// E[x^3] of x = d/D under the scene's size law on [a, b] (Simpson's rule, 400 intervals: the
+// integrand is smooth, so the error is far below the estimate's other assumptions).
+double mean_cubed_ratio(const SpecimenParams& sp) {
+  if (sp.packing != Packing::RandomDense || !sp.file.empty()) return 1.0;
+  const double a = sp.size_min, b = sp.size_max;
+  if (sp.size_distribution == SizeDistribution::Uniform) return (std::pow(b, 4) - std::pow(a, 4)) / (4.0 * (b - a));
+  const int n = 400;
+  const double h = (b - a) / n;
+  double num = 0.0, den = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const double x = a + i * h;
+    const double w = (i == 0 || i == n) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+    const double pdf = std::exp(-0.5 * std::pow((x - 1.0) / sp.size_std, 2));
+    num += w * pdf * x * x * x;
+    den += w * pdf;
+  }
+  return num / den;
+}
+
+}  // namespace
+
+SceneEstimate estimate_scene(const Scene& s) {
+  SceneEstimate e;
+  const auto& sp = s.specimen;
+  const double D = sp.mean_diameter;
+  const double volume = sp.length * sp.width * sp.height;
+  // Lattice porosities: simple cubic 1 - pi/6, FCC and HCP 1 - pi/(3 sqrt 2) (d = D).
+  switch (sp.packing) {
+    case Packing::SimpleCubic: e.porosity = 1.0 - M_PI / 6.0; e.coordination = 6; break;
+    case Packing::Fcc:
+    case Packing::Hcp: e.porosity = 1.0 - M_PI / (3.0 * std::sqrt(2.0)); e.coordination = 12; break;
+    case Packing::RandomDense: e.porosity = sp.target_porosity; e.coordination = 6; break;
+  }
+  e.mean_cubed_diameter = mean_cubed_ratio(sp) * D * D * D;
+  e.particles = (1.0 - e.porosity) * volume / (M_PI * e.mean_cubed_diameter / 6.0);
+  e.bonds = s.bonds.enabled ? e.particles * e.coordination / 2.0 : 0.0;
+
+  // Critical step of the smallest particle (VALIDATION_NOTES "Time step and stability"):
+  // dt = min(sqrt(m / k_tr), sqrt(I / k_rot)) with 12 neighbours (the most equal spheres can touch).
+  const double dmin = (sp.packing == Packing::RandomDense && sp.file.empty() ? sp.size_min : 1.0) * D;
+  const double R = dmin / 2.0;
+  const double mass = s.material.density * M_PI * dmin * dmin * dmin / 6.0;
+  const double inertia = 0.4 * mass * R * R;
+  e.contact_kn = M_PI * D * s.material.youngs_modulus / 4.0;  // seed 001: Kn = pi D E / 4
+  const double contact_ks = s.material.ks_over_kn * e.contact_kn;
+  double kn_bar_area = 0.0, ks_bar_area = 0.0, bend = 0.0, twist = 0.0;
+  if (s.bonds.enabled) {
+    const double Rb = s.bonds.radius_multiplier * R;            // R-bar = lambda-bar min(Ra, Rb)
+    const double kn_bar = s.bonds.modulus / (2.0 * R);          // kn-bar = E-bar / (Ra + Rb)
+    const double ks_bar = kn_bar / s.bonds.stiffness_ratio;     // ks-bar = kn-bar / kappa-bar
+    const double A = M_PI * Rb * Rb, I = M_PI * std::pow(Rb, 4) / 4.0, J = M_PI * std::pow(Rb, 4) / 2.0;
+    kn_bar_area = kn_bar * A;
+    ks_bar_area = ks_bar * A;
+    bend = kn_bar * I;
+    twist = ks_bar * J;
+  }
+  e.bond_kn_area = kn_bar_area;
+  const double neighbours = 12.0;
+  const double k_tr = neighbours * (e.contact_kn + kn_bar_area);
+  const double k_rot = neighbours * (R * R * (contact_ks + ks_bar_area) + bend + twist);
+  e.critical_dt = std::min(std::sqrt(mass / k_tr), std::sqrt(inertia / k_rot));
+  e.dt = s.numerics.fixed_dt.value_or(s.numerics.safety_factor * e.critical_dt);
+
+  // Travel of the top platen: to the strain limit; cyclic adds unloading and reloading of each cycle,
+  // with the cycle strains taken as target / (E / 3) (seed 001: macroscopic 49.4 GPa from particle 150 GPa).
+  const double H = sp.height;
+  e.simulated_time = s.loading.strain_limit * H / s.loading.platen_speed;
+  if (s.loading.protocol == Protocol::Cyclic) {
+    const double e_macro = s.material.youngs_modulus / 3.0;
+    const auto& cy = s.loading.cyclic;
+    for (double sigma : cy.target_stresses()) {
+      const double travel = std::max(0.0, sigma - cy.holding_stress) / e_macro * H;
+      e.simulated_time += travel / cy.unload_speed + travel / cy.reload_speed;
+    }
+  }
+  e.steps = std::ceil(e.simulated_time / e.dt);
+  // Per particle: ~40 doubles of state and ~14 neighbour pairs of 16 bytes; per bond: ~24 doubles.
+  e.memory_bytes = e.particles * (40 * 8 + 14 * 16) + e.bonds * 24 * 8;
+  return e;
+}
+
+std::string format_estimate(const SceneEstimate& e) {
+  std::string out;
+  out += fmt::format("  {:<28} {:.4f}\n", "porosity", e.porosity);
+  out += fmt::format("  {:<28} {:.0f}\n", "particles (estimate)", e.particles);
+  out += fmt::format("  {:<28} {:.0f} (coordination {:g})\n", "bonds (estimate, at most)", e.bonds, e.coordination);
+  out += fmt::format("  {:<28} {:.4g} N/m\n", "contact Kn = pi D E / 4", e.contact_kn);
+  out += fmt::format("  {:<28} {:.4g} N/m\n", "bond kn-bar A (smallest)", e.bond_kn_area);
+  out += fmt::format("  {:<28} {:.4g} s\n", "critical time step (bound)", e.critical_dt);
+  out += fmt::format("  {:<28} {:.4g} s\n", "time step", e.dt);
+  out += fmt::format("  {:<28} {:.4g} s\n", "simulated time (at most)", e.simulated_time);
+  out += fmt::format("  {:<28} {:.4g}\n", "steps (at most)", e.steps);
+  out += fmt::format("  {:<28} {:.1f} MiB\n", "memory (rough)", e.memory_bytes / (1024.0 * 1024.0));
+  return out;
+}
+
+}  // namespace rockdem

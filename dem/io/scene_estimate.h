@@ -1,0 +1,30 @@
+#pragma once
+// What a scene implies before anything runs: particle and bond counts, the critical time step, steps,
+// memory. Closed-form estimates from the scene alone (the engine knows the exact values once the specimen
+// exists); `rockdem check` prints them and the parser uses critical_dt to reject a fixed dt above it.
+#include <string>
+
+#include "io/scene.h"
+
+namespace rockdem {
+
+struct SceneEstimate {
+  double porosity = 0.0;            // -, the packing's (regular: exact lattice value; random: target)
+  double mean_cubed_diameter = 0.0; // m^3, E[d^3] of the size distribution
+  double particles = 0.0;           // (1 - n) L B H / (pi E[d^3] / 6)
+  double coordination = 0.0;        // bonds per particle assumed (lattice: exact; random dense: 6)
+  double bonds = 0.0;               // particles * coordination / 2 (surface deficit ignored: an upper bound)
+  double contact_kn = 0.0;          // N/m, Kn = pi D E / 4 (seed 001)
+  double bond_kn_area = 0.0;        // N/m, kn-bar * A of a bond between two smallest particles
+  double critical_dt = 0.0;         // s, smallest particle with 12 bonded neighbours (VALIDATION_NOTES)
+  double dt = 0.0;                  // s, fixed_dt or safety_factor * critical_dt
+  double simulated_time = 0.0;      // s, up to the strain limit (cyclic: plus unload/reload travel)
+  double steps = 0.0;               // simulated_time / dt
+  double memory_bytes = 0.0;        // rough: per-particle and per-bond state plus neighbour lists
+};
+
+SceneEstimate estimate_scene(const Scene& s);
+// The estimate as aligned "name: value" lines for `rockdem check`.
+std::string format_estimate(const SceneEstimate& e);
+
+}  // namespace rockdem

@@ -1,0 +1,564 @@
+#include "io/schema.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <type_traits>
+
+namespace rockdem {
+
+// ------------------------------------------------------------------------------------------- ranges
+bool Range::contains(double v) const {
+  if (std::isnan(v)) return false;
+  if (min_open ? !(v > min) : !(v >= min)) return false;
+  if (max_open ? !(v < max) : !(v <= max)) return false;
+  return true;
+}
+
+namespace {
+
+std::string number_text(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return fmt::format("{}", v);
+}
+
+}  // namespace
+
+std::string Range::text() const {
+  if (std::isinf(min) && std::isinf(max)) return "any";
+  return fmt::format("{}{}, {}{}", min_open ? "(" : "[", number_text(min), number_text(max), max_open ? ")" : "]");
+}
+
+namespace {
+
+const double kInf = std::numeric_limits<double>::infinity();
+Range positive() { return {0.0, kInf, true, true}; }
+Range nonnegative() { return {0.0, kInf, false, true}; }
+Range between(double lo, double hi, bool lo_open = false, bool hi_open = false) { return {lo, hi, lo_open, hi_open}; }
+
+// Builders binding one key to one field. `field` is a generic lambda returning the member, so that the
+// same lambda serves the setter (Scene&) and the getter (const Scene&).
+KeySpec base(std::string key, KeyType type, std::string unit, Range r, std::string desc) {
+  KeySpec k;
+  k.key = std::move(key);
+  k.type = type;
+  k.unit = std::move(unit);
+  k.range = r;
+  k.description = std::move(desc);
+  return k;
+}
+
+// A field of type V (or std::optional<V>, or a container) that takes the SceneValue alternative V as is.
+// Fields that are "unset" (an empty optional, string or list) are not printed in the resolved scene.
+template <class V, class F>
+KeySpec bind(KeySpec k, F field) {
+  k.set = [field](Scene& s, const SceneValue& v) { field(s) = std::get<V>(v); };
+  k.get = [field](const Scene& s) -> std::optional<SceneValue> {
+    const auto& f = field(s);
+    using Field = std::remove_cvref_t<decltype(f)>;
+    if constexpr (std::is_same_v<Field, std::optional<V>>) {
+      if (!f) return std::nullopt;
+      return *f;
+    } else if constexpr (std::is_same_v<Field, std::string> || std::is_same_v<Field, std::vector<double>>) {
+      if (f.empty()) return std::nullopt;
+      return f;
+    } else {
+      return f;
+    }
+  };
+  return k;
+}
+
+template <class F>
+KeySpec real(std::string key, std::string unit, Range r, std::optional<double> def, std::string desc, F field) {
+  KeySpec k = bind<double>(base(std::move(key), KeyType::Real, std::move(unit), r, std::move(desc)), field);
+  if (def) k.default_value = *def;
+  return k;
+}
+
+// An optional real with no default (the field is std::optional<double>).
+template <class F>
+KeySpec real_opt(std::string key, std::string unit, Range r, std::string desc, F field) {
+  KeySpec k = bind<double>(base(std::move(key), KeyType::Real, std::move(unit), r, std::move(desc)), field);
+  k.optional = true;
+  return k;
+}
+
+template <class T, class F>
+KeySpec integer(std::string key, Range r, std::optional<std::int64_t> def, std::string desc, F field) {
+  KeySpec k = base(std::move(key), KeyType::Integer, "-", r, std::move(desc));
+  if (def) k.default_value = *def;
+  k.set = [field](Scene& s, const SceneValue& v) { field(s) = static_cast<T>(std::get<std::int64_t>(v)); };
+  k.get = [field](const Scene& s) -> std::optional<SceneValue> { return static_cast<std::int64_t>(field(s)); };
+  return k;
+}
+
+template <class F>
+KeySpec boolean(std::string key, bool def, std::string desc, F field) {
+  KeySpec k = bind<bool>(base(std::move(key), KeyType::Boolean, "", {}, std::move(desc)), field);
+  k.default_value = def;
+  return k;
+}
+
+template <class F>
+KeySpec path(std::string key, std::optional<std::string> def, std::string desc, F field) {
+  KeySpec k = bind<std::string>(base(std::move(key), KeyType::Path, "", {}, std::move(desc)), field);
+  if (def) k.default_value = *def; else k.optional = true;
+  return k;
+}
+
+// A keyword; the enum's values are the indices of `choices`.
+template <class F>
+KeySpec choice(std::string key, std::vector<std::string> choices, std::size_t def, std::string desc, F field) {
+  KeySpec k = base(std::move(key), KeyType::Choice, "", {}, std::move(desc));
+  k.default_value = choices.at(def);
+  k.choices = choices;
+  k.set = [field, choices](Scene& s, const SceneValue& v) {
+    const auto it = std::find(choices.begin(), choices.end(), std::get<std::string>(v));
+    using E = std::remove_reference_t<decltype(field(s))>;
+    field(s) = static_cast<E>(it - choices.begin());
+  };
+  k.get = [field, choices](const Scene& s) -> std::optional<SceneValue> {
+    return choices.at(static_cast<std::size_t>(field(s)));
+  };
+  return k;
+}
+
+template <class F>
+KeySpec real_list(std::string key, std::string unit, Range element, std::string desc, F field) {
+  KeySpec k = bind<std::vector<double>>(base(std::move(key), KeyType::RealList, std::move(unit), element, std::move(desc)), field);
+  k.optional = true;
+  return k;
+}
+
+// The keys of one strength distribution, shared by bonds.tensile and bonds.shear.
+void strength_keys(std::vector<KeySpec>& t, const std::string& prefix, std::optional<double> mean_default,
+                   StrengthDistributionParams& (*dist)(Scene&), const StrengthDistributionParams& (*cdist)(const Scene&)) {
+  struct Acc {
+    StrengthDistributionParams& (*m)(Scene&);
+    const StrengthDistributionParams& (*c)(const Scene&);
+    StrengthDistributionParams& operator()(Scene& s) const { return m(s); }
+    const StrengthDistributionParams& operator()(const Scene& s) const { return c(s); }
+  };
+  const Acc a{dist, cdist};
+  const std::string what = prefix == "bonds.tensile" ? "tensile strength sigma_c" : "shear strength tau_c";
+  t.push_back(choice(prefix + ".distribution", {"normal", "weibull"}, 1,
+                     "law of the bond " + what + " (seed 000: normal; seed 001: weibull)",
+                     [a](auto& s) -> auto& { return a(s).law; }));
+  KeySpec mean = real(prefix + ".mean", "Pa", positive(), mean_default,
+                      "mean of the untruncated " + what + " distribution (seed 001 Table 1: 50 MPa tensile)",
+                      [a](auto& s) -> auto& { return a(s).mean; });
+  if (!mean_default) {
+    mean.optional = true;
+    mean.needed_when_relevant = true;
+    mean.get = [a](const Scene& s) -> std::optional<SceneValue> {
+      if (a(s).mean > 0) return a(s).mean;
+      return std::nullopt;
+    };
+  }
+  t.push_back(std::move(mean));
+  t.push_back(real_opt(prefix + ".std", "Pa", positive(), "standard deviation before truncation (normal only; required there)",
+                       [a](auto& s) -> auto& { return a(s).std_dev; }));
+  t.back().needed_when_relevant = true;
+  t.push_back(real_opt(prefix + ".shape", "-", positive(), "Weibull modulus m (weibull only; required there; seed 001: 6)",
+                       [a](auto& s) -> auto& { return a(s).shape; }));
+  t.back().needed_when_relevant = true;
+  t.push_back(real(prefix + ".window_min", "-", nonnegative(), 0.8,
+                   "lower truncation bound as a fraction of the mean (seed 001: 0.8); sampled by inverse CDF",
+                   [a](auto& s) -> auto& { return a(s).window_min; }));
+  t.push_back(real(prefix + ".window_max", "-", positive(), 1.2,
+                   "upper truncation bound as a fraction of the mean (seed 001: 1.2; inf: no bound)",
+                   [a](auto& s) -> auto& { return a(s).window_max; }));
+}
+
+std::vector<KeySpec> build_schema() {
+  std::vector<KeySpec> t;
+  // [specimen]
+  t.push_back(real("specimen.length", "m", positive(), std::nullopt, "prism length L along x (seed 001: 0.1)",
+                   [](auto& s) -> auto& { return s.specimen.length; }));
+  t.push_back(real("specimen.width", "m", positive(), std::nullopt, "prism width B along y (seed 001: 0.1)",
+                   [](auto& s) -> auto& { return s.specimen.width; }));
+  t.push_back(real("specimen.height", "m", positive(), std::nullopt, "prism height H along z, the load axis (seed 001: 0.2)",
+                   [](auto& s) -> auto& { return s.specimen.height; }));
+  t.push_back(choice("specimen.packing", {"simple_cubic", "fcc", "hcp", "random_dense"}, 3,
+                     "how the prism is filled (seed 000: regular; seed 001: random dense by particle growth)",
+                     [](auto& s) -> auto& { return s.specimen.packing; }));
+  t.push_back(real("specimen.mean_diameter", "m", positive(), std::nullopt, "mean particle diameter D (seed 001: 0.007)",
+                   [](auto& s) -> auto& { return s.specimen.mean_diameter; }));
+  t.push_back(choice("specimen.size_distribution", {"uniform", "truncated_normal"}, 1,
+                     "law of d/D within [size_min, size_max] (regular packings use d = D)",
+                     [](auto& s) -> auto& { return s.specimen.size_distribution; }));
+  t.push_back(real("specimen.size_std", "-", positive(), 0.25,
+                   "standard deviation of d/D before truncation (truncated_normal only; seed 001 gives sigma = 0.25)",
+                   [](auto& s) -> auto& { return s.specimen.size_std; }));
+  t.push_back(real("specimen.size_min", "-", positive(), 0.8, "smallest diameter as a fraction of D (seed 001: 0.8)",
+                   [](auto& s) -> auto& { return s.specimen.size_min; }));
+  t.push_back(real("specimen.size_max", "-", positive(), 1.2, "largest diameter as a fraction of D (seed 001: 1.2)",
+                   [](auto& s) -> auto& { return s.specimen.size_max; }));
+  t.push_back(real("specimen.target_porosity", "-", between(0.0, 1.0, true, true), 0.38,
+                   "porosity random_dense packing aims at (not set for regular packings, which fix their own)",
+                   [](auto& s) -> auto& { return s.specimen.target_porosity; }));
+  t.push_back(integer<std::uint64_t>("specimen.seed", between(0, 9.007199254740992e15), 1,
+                                     "seed of the GSL generators of packing and strengths",
+                                     [](auto& s) -> auto& { return s.specimen.seed; }));
+  t.push_back(path("specimen.file", std::nullopt,
+                   "reuse a specimen HDF5 file instead of generating one (relative to the scene file)",
+                   [](auto& s) -> auto& { return s.specimen.file; }));
+  // [material]
+  t.push_back(real("material.density", "kg/m^3", positive(), std::nullopt, "particle density rho (seed 001: 2630)",
+                   [](auto& s) -> auto& { return s.material.density; }));
+  t.push_back(real("material.youngs_modulus", "Pa", positive(), std::nullopt,
+                   "particle modulus E; contact Kn = pi D E / 4 (seed 001: 150e9)",
+                   [](auto& s) -> auto& { return s.material.youngs_modulus; }));
+  t.push_back(real("material.friction", "-", nonnegative(), 0.5, "Coulomb friction coefficient mu between particles (seed 001: 0.5)",
+                   [](auto& s) -> auto& { return s.material.friction; }));
+  {
+    KeySpec e = real_opt("material.restitution", "-", between(0.0, 1.0, true, false),
+                         "restitution coefficient e of a normal impact, converted to a damping ratio "
+                         "(seed 001: 0.015; used when damping_ratio is not given, default 0.015)",
+                         [](auto& s) -> auto& { return s.material.restitution; });
+    e.get = [](const Scene& s) -> std::optional<SceneValue> {
+      if (s.material.damping_ratio) return std::nullopt;
+      return s.material.restitution.value_or(0.015);
+    };
+    t.push_back(std::move(e));
+  }
+  t.push_back(real_opt("material.damping_ratio", "-", between(0.0, 1.0),
+                       "damping ratio zeta of the normal dashpot, instead of restitution",
+                       [](auto& s) -> auto& { return s.material.damping_ratio; }));
+  t.push_back(real("material.ks_over_kn", "-", between(0.0, 1.0, true, false), 0.2,
+                   "contact shear to normal stiffness ratio Ks/Kn (seed 001: 0.2)",
+                   [](auto& s) -> auto& { return s.material.ks_over_kn; }));
+  t.push_back(choice("material.contact_law", {"linear", "hertz_mindlin"}, 0,
+                     "contact force law (seeds 000 and 001: linear)",
+                     [](auto& s) -> auto& { return s.material.contact_law; }));
+  t.push_back(real("material.poisson_ratio", "-", between(0.0, 0.5, false, true), 0.25,
+                   "particle Poisson ratio (hertz_mindlin only)",
+                   [](auto& s) -> auto& { return s.material.poisson_ratio; }));
+  // [bonds]
+  t.push_back(boolean("bonds.enabled", true, "bond touching pairs after genesis",
+                      [](auto& s) -> auto& { return s.bonds.enabled; }));
+  t.push_back(choice("bonds.law", {"parallel_bond"}, 0, "bond law (Potyondy & Cundall 2004)",
+                     [](auto& s) -> auto& { return s.bonds.law; }));
+  t.push_back(real("bonds.radius_multiplier", "-", between(0.0, 2.0, true, false), 1.0,
+                   "lambda-bar: bond radius = lambda-bar * min(Ra, Rb) (provisional, to be calibrated)",
+                   [](auto& s) -> auto& { return s.bonds.radius_multiplier; }));
+  t.push_back(real("bonds.modulus", "Pa", positive(), 150e9,
+                   "E-bar: bond normal stiffness per area kn-bar = E-bar / (Ra + Rb) (provisional = E, to be calibrated)",
+                   [](auto& s) -> auto& { return s.bonds.modulus; }));
+  t.push_back(real("bonds.stiffness_ratio", "-", positive(), 5.0,
+                   "kappa-bar = kn-bar / ks-bar (provisional = 1 / 0.2, to be calibrated)",
+                   [](auto& s) -> auto& { return s.bonds.stiffness_ratio; }));
+  t.push_back(real("bonds.gap_tolerance", "-", nonnegative(), 0.05,
+                   "bond pairs whose surface gap is at most this fraction of the smaller radius",
+                   [](auto& s) -> auto& { return s.bonds.gap_tolerance; }));
+  strength_keys(t, "bonds.tensile", 50e6, [](Scene& s) -> StrengthDistributionParams& { return s.bonds.tensile; },
+                [](const Scene& s) -> const StrengthDistributionParams& { return s.bonds.tensile; });
+  t.push_back(choice("bonds.shear.mode", {"ratio", "distribution"}, 0,
+                     "shear strength as ratio * tensile strength of the same bond, or drawn from its own distribution",
+                     [](auto& s) -> auto& { return s.bonds.shear_mode; }));
+  t.push_back(real("bonds.shear.ratio", "-", positive(), 2.5, "tau_c / sigma_c when mode = ratio (seed 001: 2.5)",
+                   [](auto& s) -> auto& { return s.bonds.shear_ratio; }));
+  strength_keys(t, "bonds.shear", std::nullopt, [](Scene& s) -> StrengthDistributionParams& { return s.bonds.shear; },
+                [](const Scene& s) -> const StrengthDistributionParams& { return s.bonds.shear; });
+  // [loading]
+  t.push_back(choice("loading.protocol", {"monotonic", "cyclic"}, 0,
+                     "monotonic compression, or load/unload cycles for the Kaiser effect (seed 000)",
+                     [](auto& s) -> auto& { return s.loading.protocol; }));
+  t.push_back(real("loading.platen_speed", "m/s", positive(), 0.03, "top platen speed; bottom platen fixed (seed 001: 0.03)",
+                   [](auto& s) -> auto& { return s.loading.platen_speed; }));
+  t.push_back(real("loading.strain_limit", "-", between(0.0, 1.0, true, true), 0.02, "stop at this axial strain",
+                   [](auto& s) -> auto& { return s.loading.strain_limit; }));
+  t.push_back(real("loading.post_peak_fraction", "-", between(0.0, 1.0, false, true), 0.8,
+                   "stop when the stress has fallen below this fraction of its peak (0: never)",
+                   [](auto& s) -> auto& { return s.loading.post_peak_fraction; }));
+  t.push_back(real_list("loading.cyclic.targets", "Pa or -", positive(),
+                        "stress targets of the cycles, strictly increasing (cyclic only; required there)",
+                        [](auto& s) -> auto& { return s.loading.cyclic.targets; }));
+  t.back().needed_when_relevant = true;
+  t.push_back(choice("loading.cyclic.target_kind", {"absolute", "fraction"}, 1,
+                     "targets in Pa, or fractions of reference_strength",
+                     [](auto& s) -> auto& { return s.loading.cyclic.kind; }));
+  t.push_back(real_opt("loading.cyclic.reference_strength", "Pa", positive(),
+                       "strength the fractions refer to, e.g. the UCS of a monotonic run (required for fractions)",
+                       [](auto& s) -> auto& { return s.loading.cyclic.reference_strength; }));
+  t.back().needed_when_relevant = true;
+  t.push_back(real("loading.cyclic.holding_stress", "Pa", positive(), 1e6,
+                   "unload down to this stress, which keeps the platens in contact; below the first target",
+                   [](auto& s) -> auto& { return s.loading.cyclic.holding_stress; }));
+  {
+    auto speed = [](KeySpec k) {
+      k.optional = true;
+      return k;
+    };
+    t.push_back(speed(real("loading.cyclic.load_speed", "m/s", positive(), std::nullopt,
+                           "platen speed while loading (default: loading.platen_speed)",
+                           [](auto& s) -> auto& { return s.loading.cyclic.load_speed; })));
+    t.push_back(speed(real("loading.cyclic.unload_speed", "m/s", positive(), std::nullopt,
+                           "platen speed while unloading (default: loading.platen_speed)",
+                           [](auto& s) -> auto& { return s.loading.cyclic.unload_speed; })));
+    t.push_back(speed(real("loading.cyclic.reload_speed", "m/s", positive(), std::nullopt,
+                           "platen speed while reloading (default: load_speed)",
+                           [](auto& s) -> auto& { return s.loading.cyclic.reload_speed; })));
+  }
+  t.push_back(boolean("loading.cyclic.to_failure", true, "after the last cycle, load on to the stop criterion",
+                      [](auto& s) -> auto& { return s.loading.cyclic.to_failure; }));
+  // [measurement]
+  t.push_back(real("measurement.area_beta", "-", nonnegative(), 1.0, "beta in A_e = (L - beta D)(B - beta D) (seed 001: 1)",
+                   [](auto& s) -> auto& { return s.measurement.area_beta; }));
+  t.push_back(integer<int>("measurement.particles_per_face", between(1, 1000), 6,
+                           "measurement particles on each vertical face for Poisson's ratio (seed 001: 6)",
+                           [](auto& s) -> auto& { return s.measurement.particles_per_face; }));
+  t.push_back(real("measurement.series_interval", "s", positive(), 2e-5, "simulated time between rows of the series",
+                   [](auto& s) -> auto& { return s.measurement.series_interval; }));
+  t.push_back(real("measurement.modulus_fit_from", "-", between(0.0, 1.0, false, true), 0.1,
+                   "Young's modulus: least-squares slope of the pre-peak curve from this fraction of the peak stress",
+                   [](auto& s) -> auto& { return s.measurement.modulus_fit_from; }));
+  t.push_back(real("measurement.modulus_fit_to", "-", between(0.0, 1.0, true, false), 0.5,
+                   "... up to this fraction of the peak stress",
+                   [](auto& s) -> auto& { return s.measurement.modulus_fit_to; }));
+  // [output]
+  t.push_back(path("output.directory", std::string("results"), "where the run writes (relative to the working directory)",
+                   [](auto& s) -> auto& { return s.output.directory; }));
+  t.push_back(boolean("output.hdf5", true, "write run.h5 (series, events, snapshots, specimen)",
+                      [](auto& s) -> auto& { return s.output.hdf5; }));
+  t.push_back(boolean("output.xdmf", true, "write run.xdmf beside run.h5 for ParaView (needs hdf5)",
+                      [](auto& s) -> auto& { return s.output.xdmf; }));
+  t.push_back(boolean("output.figures", true, "draw the PNG figures at the end (matplotlib)",
+                      [](auto& s) -> auto& { return s.output.figures; }));
+  t.push_back(real("output.snapshot_interval", "s", positive(), 2e-3, "simulated time between particle snapshots",
+                   [](auto& s) -> auto& { return s.output.snapshot_interval; }));
+  t.push_back(real("output.flush_interval", "s", positive(), 30.0,
+                   "wall time between HDF5 flushes (the file is readable up to the last one after a crash)",
+                   [](auto& s) -> auto& { return s.output.flush_interval; }));
+  t.push_back(real("output.progress_interval", "s", positive(), 2.0, "wall time between progress reports",
+                   [](auto& s) -> auto& { return s.output.progress_interval; }));
+  // [numerics]
+  t.push_back(real("numerics.safety_factor", "-", between(0.0, 1.0, true, false), 0.3,
+                   "dt = safety_factor * critical time step (provisional)",
+                   [](auto& s) -> auto& { return s.numerics.safety_factor; }));
+  t.push_back(real_opt("numerics.fixed_dt", "s", positive(),
+                       "fixed time step instead of the automatic one; must not exceed the critical step",
+                       [](auto& s) -> auto& { return s.numerics.fixed_dt; }));
+  t.push_back(real("numerics.local_damping", "-", between(0.0, 1.0, false, true), 0.7,
+                   "local damping alpha (force opposed to velocity, Potyondy & Cundall 2004; provisional)",
+                   [](auto& s) -> auto& { return s.numerics.local_damping; }));
+  t.push_back(integer<int>("numerics.threads", between(0, 4096), 0, "OpenMP threads (0: all available)",
+                           [](auto& s) -> auto& { return s.numerics.threads; }));
+  t.push_back(real("numerics.verlet_skin", "-", nonnegative(), 0.05,
+                   "neighbour-list skin as a fraction of the mean diameter",
+                   [](auto& s) -> auto& { return s.numerics.verlet_skin; }));
+  return t;
+}
+
+}  // namespace
+
+namespace {
+bool starts_with(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
+}  // namespace
+
+std::optional<std::string> irrelevance(const Scene& s, const std::string& key) {
+  const auto& sp = s.specimen;
+  const bool genesis_key = key == "specimen.packing" || key == "specimen.size_distribution" || key == "specimen.size_std" ||
+                           key == "specimen.size_min" || key == "specimen.size_max" || key == "specimen.target_porosity";
+  if (genesis_key && !sp.file.empty()) return "specimen.file is given (the specimen is read, not generated)";
+  if (genesis_key && key != "specimen.packing" && sp.packing != Packing::RandomDense)
+    return "specimen.packing is a regular lattice (d = D, porosity fixed by the lattice)";
+  if (key == "specimen.size_std" && sp.size_distribution != SizeDistribution::TruncatedNormal)
+    return "specimen.size_distribution = \"uniform\"";
+  if (key == "material.poisson_ratio" && s.material.contact_law != ContactLaw::HertzMindlin)
+    return "material.contact_law = \"linear\"";
+  if (key == "material.restitution" && s.material.damping_ratio) return "material.damping_ratio is given";
+  if (starts_with(key, "bonds.") && key != "bonds.enabled" && !s.bonds.enabled) return "bonds.enabled = false";
+  auto dist_rule = [&](const std::string& prefix, const StrengthDistributionParams& d) -> std::optional<std::string> {
+    if (key == prefix + ".std" && d.law != StrengthLaw::Normal) return prefix + ".distribution = \"weibull\"";
+    if (key == prefix + ".shape" && d.law != StrengthLaw::Weibull) return prefix + ".distribution = \"normal\"";
+    return std::nullopt;
+  };
+  if (auto r = dist_rule("bonds.tensile", s.bonds.tensile)) return r;
+  if (key == "bonds.shear.ratio" && s.bonds.shear_mode != ShearStrengthMode::Ratio)
+    return "bonds.shear.mode = \"distribution\"";
+  if (starts_with(key, "bonds.shear.") && key != "bonds.shear.mode" && key != "bonds.shear.ratio" &&
+      s.bonds.shear_mode != ShearStrengthMode::Distribution)
+    return "bonds.shear.mode = \"ratio\"";
+  if (auto r = dist_rule("bonds.shear", s.bonds.shear)) return r;
+  if (starts_with(key, "loading.cyclic.") && s.loading.protocol != Protocol::Cyclic) return "loading.protocol = \"monotonic\"";
+  if (key == "loading.cyclic.reference_strength" && s.loading.cyclic.kind != TargetKind::Fraction)
+    return "loading.cyclic.target_kind = \"absolute\"";
+  if ((key == "output.xdmf" || key == "output.snapshot_interval" || key == "output.flush_interval") && !s.output.hdf5)
+    return "output.hdf5 = false";
+  return std::nullopt;
+}
+
+const std::vector<KeySpec>& scene_schema() {
+  static const std::vector<KeySpec> table = build_schema();
+  return table;
+}
+
+const KeySpec* find_key(const std::string& dotted) {
+  for (const auto& k : scene_schema())
+    if (k.key == dotted) return &k;
+  return nullptr;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string nearest_key(const std::string& unknown) {
+  // Compare the whole dotted key, and also the last component within the same section, so that
+  // "specimen.lenght" and "specimen.diameter" (-> mean_diameter) both find their key.
+  std::string best;
+  std::size_t best_d = std::string::npos;
+  const auto dot = unknown.rfind('.');
+  const std::string sect = dot == std::string::npos ? "" : unknown.substr(0, dot);
+  const std::string leaf = dot == std::string::npos ? unknown : unknown.substr(dot + 1);
+  for (const auto& k : scene_schema()) {
+    std::size_t d = edit_distance(unknown, k.key);
+    if (k.section() == sect) {
+      const std::string kleaf = k.key.substr(k.key.rfind('.') + 1);
+      if (kleaf.find(leaf) != std::string::npos || leaf.find(kleaf) != std::string::npos) d = std::min(d, std::size_t{1});
+      d = std::min(d, edit_distance(leaf, kleaf));
+    }
+    if (d < best_d) {
+      best_d = d;
+      best = k.key;
+    }
+  }
+  // Only suggest when the key is plausibly a typo: at most a third of its letters differ.
+  if (best_d == std::string::npos || best_d > std::max<std::size_t>(2, leaf.size() / 3)) return {};
+  return best;
+}
+
+std::string KeySpec::section() const { return key.substr(0, key.rfind('.')); }
+
+std::string KeySpec::type_name() const {
+  switch (type) {
+    case KeyType::Real: return "real";
+    case KeyType::Integer: return "integer";
+    case KeyType::Boolean: return "boolean";
+    case KeyType::String: return "string";
+    case KeyType::Path: return "path";
+    case KeyType::RealList: return "list of reals";
+    case KeyType::Choice: {
+      std::string s = "one of";
+      for (std::size_t i = 0; i < choices.size(); ++i) s += (i ? ", " : " ") + choices[i];
+      return s;
+    }
+  }
+  return "?";
+}
+
+std::string toml_literal(const SceneValue& v) {
+  struct Visitor {
+    std::string operator()(bool b) const { return b ? "true" : "false"; }
+    std::string operator()(std::int64_t i) const { return fmt::format("{}", i); }
+    std::string operator()(double d) const {
+      if (std::isinf(d)) return d > 0 ? "inf" : "-inf";
+      if (std::isnan(d)) return "nan";
+      std::string s = fmt::format("{}", d);  // shortest round-trip form
+      if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+      // Prefer the shortest exponent form that reads back exactly when it is shorter (150e9, 2e-5).
+      for (int p = 0; p < 17; ++p) {
+        const std::string e = fmt::format("{:.{}e}", d, p);
+        if (std::strtod(e.c_str(), nullptr) == d) {
+          if (e.size() < s.size()) s = e;
+          break;
+        }
+      }
+      return s;
+    }
+    std::string operator()(const std::string& s) const {
+      std::string out = "\"";
+      for (char c : s) {
+        if (c == '"' || c == '\\') out += '\\';
+        out += c;
+      }
+      return out + "\"";
+    }
+    std::string operator()(const std::vector<double>& l) const {
+      std::string out = "[";
+      for (std::size_t i = 0; i < l.size(); ++i) out += (i ? ", " : "") + (*this)(l[i]);
+      return out + "]";
+    }
+  };
+  return std::visit(Visitor{}, v);
+}
+
+std::string KeySpec::default_text() const {
+  if (default_value) return toml_literal(*default_value);
+  return required() ? "(required)" : "(none)";
+}
+
+namespace {
+
+std::vector<std::string> sections_in_order() {
+  std::vector<std::string> out;
+  for (const auto& k : scene_schema())
+    if (std::find(out.begin(), out.end(), k.section()) == out.end()) out.push_back(k.section());
+  return out;
+}
+
+std::string leaf(const KeySpec& k) { return k.key.substr(k.key.rfind('.') + 1); }
+
+}  // namespace
+
+std::string schema_text() {
+  std::string out;
+  for (const auto& sect : sections_in_order()) {
+    out += fmt::format("[{}]\n", sect);
+    for (const auto& k : scene_schema()) {
+      if (k.section() != sect) continue;
+      out += fmt::format("  {:<22} {}", leaf(k), k.type_name());
+      if (!k.unit.empty()) out += fmt::format(", unit {}", k.unit);
+      if (k.type == KeyType::Real || k.type == KeyType::Integer || k.type == KeyType::RealList)
+        out += fmt::format(", range {}", k.range.text());
+      out += fmt::format(", default {}\n  {:<22} {}\n", k.default_text(), "", k.description);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string schema_markdown() {
+  std::string out =
+      "# Scene reference\n\n"
+      "Scene files are TOML in SI units. This page is generated by `rockdem schema --format markdown` from the\n"
+      "schema table in `dem/io/schema.cpp` (a unit test checks that it is up to date). `rockdem check SCENE`\n"
+      "validates a scene; `rockdem run SCENE --set key=value` overrides one key from the command line.\n\n"
+      "- Every key has a type, an SI unit (`-`: dimensionless), a range, a default and a description.\n"
+      "  `(required)`: the scene must give it; `(none)`: optional, see its description.\n"
+      "- An unknown key, a wrong type, a value out of range, a missing required key or a contradiction\n"
+      "  between keys stops the run before anything is written, with one message naming the file, line,\n"
+      "  key, what was given and what was expected.\n"
+      "- Relative `specimen.file` paths resolve against the scene file's folder; `output.directory`\n"
+      "  against the working directory.\n"
+      "- Provisional values (to be calibrated): `bonds.radius_multiplier`, `bonds.modulus`,\n"
+      "  `bonds.stiffness_ratio`, `numerics.local_damping`, `numerics.safety_factor`,\n"
+      "  `specimen.target_porosity`. Seed 001 gives the size spread as sigma = 0.25 without a unit;\n"
+      "  rockdem reads it as the standard deviation of d/D.\n\n";
+  for (const auto& sect : sections_in_order()) {
+    out += fmt::format("## [{}]\n\n| key | type | unit | range | default | description |\n| --- | --- | --- | --- | --- | --- |\n", sect);
+    for (const auto& k : scene_schema()) {
+      if (k.section() != sect) continue;
+      const bool numeric = k.type == KeyType::Real || k.type == KeyType::Integer || k.type == KeyType::RealList;
+      out += fmt::format("| `{}` | {} | {} | {} | `{}` | {} |\n", leaf(k), k.type_name(), k.unit.empty() ? "" : k.unit,
+                         numeric ? k.range.text() : "", k.default_text(), k.description);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace rockdem
