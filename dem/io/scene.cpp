@@ -61,17 +61,33 @@ struct Reader {
   Scene& scene;
   std::string file;                             // as shown in messages
   std::map<std::string, SourceLocation> where;  // key (or section) -> where it was given
+  std::map<std::string, std::string> literal;   // key -> the value as given (TOML literal)
 
   SourceLocation loc(const toml::source_region& r) const {
     return {file, static_cast<int>(r.begin.line), static_cast<int>(r.begin.column)};
   }
 };
 
+std::optional<double> as_number(const toml::node& n) {
+  if (auto i = n.as_integer()) return static_cast<double>(i->get());
+  if (auto f = n.as_floating_point()) return f->get();
+  return std::nullopt;
+}
+
 std::string describe(const toml::node& n) {
   std::ostringstream os;
   switch (n.type()) {
     case toml::node_type::table: return "a table";
-    case toml::node_type::array: os << "the array " << *n.as_array(); return os.str();
+    case toml::node_type::array: {
+      std::string a = "the array [";
+      bool first = true;
+      for (const toml::node& e : *n.as_array()) {
+        const auto num = as_number(e);
+        a += (first ? "" : ", ") + (num ? toml_literal(*num) : describe(e));
+        first = false;
+      }
+      return a + "]";
+    }
     case toml::node_type::string: os << "the string " << toml::value<std::string>(n.as_string()->get()); return os.str();
     case toml::node_type::integer: os << "the integer " << n.as_integer()->get(); return os.str();
     case toml::node_type::floating_point: return "the real " + toml_literal(n.as_floating_point()->get());
@@ -104,12 +120,6 @@ std::string expectation(const KeySpec& k) {
     if (!k.unit.empty() && k.unit != "-") e += " " + k.unit;
   }
   return e;
-}
-
-std::optional<double> as_number(const toml::node& n) {
-  if (auto i = n.as_integer()) return static_cast<double>(i->get());
-  if (auto f = n.as_floating_point()) return f->get();
-  return std::nullopt;
 }
 
 // Converts and checks one value; throws SceneError naming `where`.
@@ -180,8 +190,10 @@ bool is_section(const std::string& dotted) {
 void apply(Reader& r, const std::string& dotted, const toml::node& n, const SourceLocation& at) {
   const KeySpec* k = find_key(dotted);
   r.scene.given_keys.insert(dotted);
-  k->set(r.scene, convert(*k, n, at));
+  const SceneValue v = convert(*k, n, at);
+  k->set(r.scene, v);
   r.where[dotted] = at;
+  r.literal[dotted] = toml_literal(v);
 }
 
 SceneError unknown_key(const std::string& dotted, const SourceLocation& at, const std::string& given) {
@@ -242,11 +254,14 @@ struct Checker {
     if (auto it = r.where.find(sect); it != r.where.end()) return it->second;
     return {r.file, 0, 0};
   }
+  // The value of a key as given (or its default), with its unit.
   std::string value(const std::string& key) const {
     const KeySpec* k = find_key(key);
+    const std::string unit = k->unit.empty() || k->unit == "-" ? "" : " " + k->unit;
+    if (auto it = r.literal.find(key); it != r.literal.end()) return it->second + unit;
     const auto v = k->get(s);
     if (!v) return "nothing";
-    return toml_literal(*v) + (s.given(key) ? "" : " (default)");
+    return toml_literal(*v) + unit + " (default)";
   }
   [[noreturn]] void fail(const std::string& key, const std::string& given, const std::string& expected,
                          const std::string& hint = {}) const {
@@ -314,7 +329,7 @@ void check_scene(const Scene& s, const Reader& r) {
   // Required keys, and keys that are required where they have an effect.
   for (const auto& k : scene_schema()) {
     if (s.given(k.key)) continue;
-    const bool needed = k.required() || (k.needed_when_relevant && !irrelevance(s, k.key));
+    const bool needed = k.required() || (k.needed_when_relevant && !k.default_value && !irrelevance(s, k.key));
     if (needed) c.fail(k.key, "nothing (the key is missing)", expectation(k) + " (required)");
   }
   // Keys given where they have no effect.
@@ -342,9 +357,9 @@ void check_scene(const Scene& s, const Reader& r) {
   if (!sp.file.empty()) check_specimen_file(c, sp.file);
 
   const auto& m = s.measurement;
-  if (m.effective_area(sp.length, sp.width, sp.mean_diameter) <= 0.0)
+  if (!(sp.length - m.area_beta * sp.mean_diameter > 0.0 && sp.width - m.area_beta * sp.mean_diameter > 0.0))
     c.fail("measurement.area_beta", c.value("measurement.area_beta"),
-           fmt::format("beta * D below both L and B (A_e = (L - beta D)(B - beta D) > 0, seed 001)"));
+           "beta * D below both L and B, so that A_e = (L - beta D)(B - beta D) > 0 (seed 001)");
   if (!(m.modulus_fit_from < m.modulus_fit_to))
     c.fail("measurement.modulus_fit_to", c.value("measurement.modulus_fit_to"),
            fmt::format("a value above measurement.modulus_fit_from = {}", m.modulus_fit_from));
@@ -372,8 +387,6 @@ void check_scene(const Scene& s, const Reader& r) {
       c.fail("loading.cyclic.holding_stress", c.value("loading.cyclic.holding_stress"),
              fmt::format("a holding stress below the first target stress {:g} Pa", first));
   }
-  if (s.output.xdmf && !s.output.hdf5 && s.given("output.xdmf"))
-    c.fail("output.xdmf", "true", "false when output.hdf5 = false (the XDMF file describes run.h5)");
   check_output_directory(c, s.output.directory);
 
   if (s.numerics.fixed_dt) {
@@ -401,7 +414,7 @@ Scene parse_scene(const std::string& text, const std::string& path, const std::v
   s.overrides = overrides;
   for (const auto& k : scene_schema())
     if (k.default_value) k.set(s, *k.default_value);
-  Reader r{s, path, {}};
+  Reader r{s, path, {}, {}};
   toml::table root;
   try {
     root = toml::parse(text, path);

@@ -136,6 +136,7 @@ KeySpec real_list(std::string key, std::string unit, Range element, std::string 
 
 // The keys of one strength distribution, shared by bonds.tensile and bonds.shear.
 void strength_keys(std::vector<KeySpec>& t, const std::string& prefix, std::optional<double> mean_default,
+                   std::optional<double> shape_default,
                    StrengthDistributionParams& (*dist)(Scene&), const StrengthDistributionParams& (*cdist)(const Scene&)) {
   struct Acc {
     StrengthDistributionParams& (*m)(Scene&);
@@ -163,8 +164,9 @@ void strength_keys(std::vector<KeySpec>& t, const std::string& prefix, std::opti
   t.push_back(real_opt(prefix + ".std", "Pa", positive(), "standard deviation before truncation (normal only; required there)",
                        [a](auto& s) -> auto& { return a(s).std_dev; }));
   t.back().needed_when_relevant = true;
-  t.push_back(real_opt(prefix + ".shape", "-", positive(), "Weibull modulus m (weibull only; required there; seed 001: 6)",
+  t.push_back(real_opt(prefix + ".shape", "-", positive(), "Weibull modulus m (weibull only; seed 001: 6)",
                        [a](auto& s) -> auto& { return a(s).shape; }));
+  if (shape_default) t.back().default_value = *shape_default;
   t.back().needed_when_relevant = true;
   t.push_back(real(prefix + ".window_min", "-", nonnegative(), 0.8,
                    "lower truncation bound as a fraction of the mean (seed 001: 0.8); sampled by inverse CDF",
@@ -255,14 +257,14 @@ std::vector<KeySpec> build_schema() {
   t.push_back(real("bonds.gap_tolerance", "-", nonnegative(), 0.05,
                    "bond pairs whose surface gap is at most this fraction of the smaller radius",
                    [](auto& s) -> auto& { return s.bonds.gap_tolerance; }));
-  strength_keys(t, "bonds.tensile", 50e6, [](Scene& s) -> StrengthDistributionParams& { return s.bonds.tensile; },
+  strength_keys(t, "bonds.tensile", 50e6, 6.0, [](Scene& s) -> StrengthDistributionParams& { return s.bonds.tensile; },
                 [](const Scene& s) -> const StrengthDistributionParams& { return s.bonds.tensile; });
   t.push_back(choice("bonds.shear.mode", {"ratio", "distribution"}, 0,
                      "shear strength as ratio * tensile strength of the same bond, or drawn from its own distribution",
                      [](auto& s) -> auto& { return s.bonds.shear_mode; }));
   t.push_back(real("bonds.shear.ratio", "-", positive(), 2.5, "tau_c / sigma_c when mode = ratio (seed 001: 2.5)",
                    [](auto& s) -> auto& { return s.bonds.shear_ratio; }));
-  strength_keys(t, "bonds.shear", std::nullopt, [](Scene& s) -> StrengthDistributionParams& { return s.bonds.shear; },
+  strength_keys(t, "bonds.shear", std::nullopt, std::nullopt, [](Scene& s) -> StrengthDistributionParams& { return s.bonds.shear; },
                 [](const Scene& s) -> const StrengthDistributionParams& { return s.bonds.shear; });
   // [loading]
   t.push_back(choice("loading.protocol", {"monotonic", "cyclic"}, 0,
@@ -434,6 +436,14 @@ std::string nearest_key(const std::string& unknown) {
     if (d < best_d) {
       best_d = d;
       best = k.key;
+    }
+  }
+  // A misspelt section ("[materials]") is compared with the section names.
+  for (const auto& k : scene_schema()) {
+    const std::size_t d = edit_distance(unknown, k.section());
+    if (d < best_d) {
+      best_d = d;
+      best = k.section();
     }
   }
   // Only suggest when the key is plausibly a typo: at most a third of its letters differ.
