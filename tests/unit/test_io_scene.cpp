@@ -1,0 +1,204 @@
+// The scene parser and schema: shipped scenes load with the values of their papers, the resolved scene
+// round-trips, overrides are parsed with the same schema, the schema is self-consistent, and
+// docs/scene-reference.md is the generated text.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "io/scene.h"
+#include "io/scene_estimate.h"
+#include "io/schema.h"
+
+namespace fs = std::filesystem;
+using namespace rockdem;
+
+namespace {
+
+const fs::path kSourceDir = fs::path(__FILE__).parent_path().parent_path().parent_path();
+
+std::string scene_path(const std::string& name) { return (kSourceDir / "scenes" / name).string(); }
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const char* kMinimal =
+    "[specimen]\nlength = 0.05\nwidth = 0.05\nheight = 0.1\nmean_diameter = 0.007\n"
+    "[material]\ndensity = 2630.0\nyoungs_modulus = 150e9\n";
+
+}  // namespace
+
+TEST(IoScene, DefaultSceneHoldsSeed001Table1) {
+  const Scene s = load_scene(scene_path("default.toml"));
+  EXPECT_EQ(s.specimen.length, 0.1);
+  EXPECT_EQ(s.specimen.width, 0.1);
+  EXPECT_EQ(s.specimen.height, 0.2);
+  EXPECT_EQ(s.specimen.mean_diameter, 0.007);
+  EXPECT_EQ(s.specimen.packing, Packing::RandomDense);
+  EXPECT_EQ(s.specimen.size_min, 0.8);
+  EXPECT_EQ(s.specimen.size_max, 1.2);
+  EXPECT_EQ(s.material.density, 2630.0);
+  EXPECT_EQ(s.material.youngs_modulus, 150e9);
+  EXPECT_EQ(s.material.friction, 0.5);
+  EXPECT_EQ(s.material.restitution.value(), 0.015);
+  EXPECT_EQ(s.material.ks_over_kn, 0.2);
+  EXPECT_EQ(s.bonds.tensile.law, StrengthLaw::Weibull);
+  EXPECT_EQ(s.bonds.tensile.mean, 50e6);
+  EXPECT_EQ(s.bonds.tensile.shape.value(), 6.0);
+  EXPECT_EQ(s.bonds.tensile.window_min, 0.8);
+  EXPECT_EQ(s.bonds.tensile.window_max, 1.2);
+  EXPECT_EQ(s.bonds.shear_mode, ShearStrengthMode::Ratio);
+  EXPECT_EQ(s.bonds.shear_ratio * s.bonds.tensile.mean, 125e6);  // sigma_s0 of Table 1
+  EXPECT_EQ(s.loading.protocol, Protocol::Monotonic);
+  EXPECT_EQ(s.loading.platen_speed, 0.03);
+  EXPECT_EQ(s.loading.post_peak_fraction, 0.8);
+  EXPECT_EQ(s.measurement.area_beta, 1.0);
+  EXPECT_EQ(s.measurement.particles_per_face, 6);
+  // A_e = (L - beta D)(B - beta D) = 0.093^2 m^2 (seed 001)
+  EXPECT_NEAR(s.measurement.effective_area(s.specimen.length, s.specimen.width, s.specimen.mean_diameter), 0.093 * 0.093, 1e-15);
+  EXPECT_EQ(s.text, read(scene_path("default.toml")));  // the scene text exactly as read
+}
+
+TEST(IoScene, OtherShippedScenes) {
+  const Scene r = load_scene(scene_path("seed000_regular.toml"));
+  EXPECT_EQ(r.specimen.packing, Packing::Fcc);
+  EXPECT_EQ(r.bonds.tensile.law, StrengthLaw::Normal);
+  const Scene k = load_scene(scene_path("kaiser_cyclic.toml"));
+  EXPECT_EQ(k.loading.protocol, Protocol::Cyclic);
+  const std::vector<double> t = k.loading.cyclic.target_stresses();
+  ASSERT_EQ(t.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(t[i], 0.2 * static_cast<double>(i + 1) * 217.4e6);
+  EXPECT_LT(k.loading.cyclic.holding_stress, t[0]);
+}
+
+TEST(IoScene, ResolvedSceneRoundTrips) {
+  for (const char* name : {"default.toml", "seed000_regular.toml", "kaiser_cyclic.toml"}) {
+    SCOPED_TRACE(name);
+    const Scene a = load_scene(scene_path(name));
+    const std::string text = a.resolved_toml();
+    const Scene b = parse_scene(text, scene_path(name));
+    // Every key printed in the resolved scene has the same value after a second parse.
+    for (const auto& k : scene_schema()) {
+      const auto va = k.get(a), vb = k.get(b);
+      ASSERT_EQ(va.has_value(), vb.has_value()) << k.key;
+      if (va && !irrelevance(a, k.key)) {
+        EXPECT_EQ(toml_literal(*va), toml_literal(*vb)) << k.key;
+      }
+    }
+    EXPECT_EQ(b.resolved_toml().substr(b.resolved_toml().find('\n')), text.substr(text.find('\n')));
+  }
+}
+
+TEST(IoScene, DefaultsFillTheMinimalScene) {
+  const Scene s = parse_scene(kMinimal, "minimal.toml");
+  for (const auto& k : scene_schema())
+    if (k.default_value && !s.given(k.key) && k.get(s)) {
+      EXPECT_EQ(toml_literal(*k.get(s)), toml_literal(*k.default_value)) << k.key;
+    }
+  EXPECT_EQ(s.given_keys.size(), 6u);
+}
+
+TEST(IoScene, OverridesUseTheSameSchemaAndSayWhereTheyCameFrom) {
+  const Scene s = parse_scene(kMinimal, "minimal.toml",
+                              {"loading.platen_speed=0.01", "specimen.packing=fcc", "numerics.threads = 2",
+                               "loading.protocol=\"cyclic\"", "loading.cyclic.targets=[1e6, 2e6]",
+                               "loading.cyclic.target_kind=absolute", "loading.cyclic.holding_stress=5e5"});
+  EXPECT_EQ(s.loading.platen_speed, 0.01);
+  EXPECT_EQ(s.specimen.packing, Packing::Fcc);
+  EXPECT_EQ(s.numerics.threads, 2);
+  EXPECT_EQ(s.loading.cyclic.targets, (std::vector<double>{1e6, 2e6}));
+  EXPECT_EQ(s.loading.cyclic.load_speed, 0.01);  // defaults to the platen speed
+  try {
+    parse_scene(kMinimal, "minimal.toml", {"loading.platen_speed=-1"});
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.file(), "--set loading.platen_speed=-1");
+    EXPECT_EQ(e.key(), "loading.platen_speed");
+    EXPECT_NE(e.given().find("-1"), std::string::npos);
+  }
+  try {
+    parse_scene(kMinimal, "minimal.toml", {"loading.platen_sped=1"});
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_NE(e.hint().find("loading.platen_speed"), std::string::npos) << e.format();
+  }
+  EXPECT_THROW(parse_scene(kMinimal, "minimal.toml", {"no_equals_sign"}), SceneError);
+}
+
+TEST(IoScene, ErrorCarriesItsFields) {
+  const SceneError e("a.toml", 3, 7, "specimen.length", "-1.0 m", "a real in (0, inf) m", "hint");
+  EXPECT_EQ(e.format(), "a.toml:3:7: key 'specimen.length': given -1.0 m; expected a real in (0, inf) m (hint)");
+  const SceneError f("a.toml", 0, 0, "material.density", "nothing", "a real");
+  EXPECT_EQ(f.format(), "a.toml: key 'material.density': given nothing; expected a real");
+  EXPECT_THROW(load_scene((kSourceDir / "scenes" / "no_such_scene.toml").string()), SceneError);
+}
+
+TEST(IoScene, RestitutionToDampingRatio) {
+  // zeta = -ln e / sqrt(pi^2 + ln^2 e) inverts e = exp(-pi zeta / sqrt(1 - zeta^2)) (linear dashpot).
+  MaterialParams m;
+  for (double e : {0.015, 0.1, 0.5, 0.9}) {
+    m.restitution = e;
+    const double z = m.resolved_damping_ratio();
+    EXPECT_NEAR(std::exp(-M_PI * z / std::sqrt(1 - z * z)), e, 1e-12 * e);
+  }
+  m.restitution = 0.015;
+  EXPECT_NEAR(m.resolved_damping_ratio(), 0.80, 0.005);  // VALIDATION_NOTES: about 0.80
+  m.damping_ratio = 0.3;
+  EXPECT_EQ(m.resolved_damping_ratio(), 0.3);
+}
+
+TEST(IoSchema, TableIsConsistent) {
+  std::set<std::string> keys;
+  for (const auto& k : scene_schema()) {
+    EXPECT_TRUE(keys.insert(k.key).second) << "declared twice: " << k.key;
+    EXPECT_FALSE(k.description.empty()) << k.key;
+    EXPECT_NE(k.key.find('.'), std::string::npos) << "every key lives in a section: " << k.key;
+    const bool numeric = k.type == KeyType::Real || k.type == KeyType::Integer || k.type == KeyType::RealList;
+    if (numeric) {
+      EXPECT_FALSE(k.unit.empty()) << k.key;
+    }
+    if (k.default_value && k.type == KeyType::Real) {
+      EXPECT_TRUE(k.range.contains(std::get<double>(*k.default_value))) << k.key;
+    }
+    if (k.default_value && k.type == KeyType::Integer) {
+      EXPECT_TRUE(k.range.contains(static_cast<double>(std::get<std::int64_t>(*k.default_value)))) << k.key;
+    }
+    EXPECT_TRUE(k.set && k.get) << k.key;
+  }
+  EXPECT_EQ(nearest_key("specimen.lenght"), "specimen.length");
+  EXPECT_EQ(nearest_key("bonds.tensile.shap"), "bonds.tensile.shape");
+  EXPECT_EQ(nearest_key("numerics.dt"), "numerics.fixed_dt");
+  EXPECT_EQ(nearest_key("zzzzzzzz.qqqqqqqq"), "");
+  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+}
+
+TEST(IoSchema, SceneReferenceDocIsTheGeneratedText) {
+  // Regenerate with: build/release/bin/rockdem schema --format markdown > docs/scene-reference.md
+  EXPECT_EQ(read(kSourceDir / "docs" / "scene-reference.md"), schema_markdown());
+  EXPECT_NE(schema_text().find("[bonds.tensile]"), std::string::npos);
+}
+
+TEST(IoEstimate, SimpleCubicCountAndCriticalStepMatchClosedForms) {
+  // A 10 D cube of simple cubic packing holds exactly 10^3 spheres; without bonds the critical step is
+  // sqrt(m / (12 Kn)) with Kn = pi D E / 4, as translation is softer than rotation for Ks/Kn = 0.2
+  // (I / (R^2 Ks) = 0.4 m / (0.2 Kn) = 2 m / Kn).
+  const Scene s = parse_scene(
+      "[specimen]\nlength = 0.1\nwidth = 0.1\nheight = 0.1\nmean_diameter = 0.01\npacking = \"simple_cubic\"\n"
+      "[material]\ndensity = 2000.0\nyoungs_modulus = 1e9\n[bonds]\nenabled = false\n[numerics]\nsafety_factor = 0.5\n",
+      "cube.toml");
+  const SceneEstimate e = estimate_scene(s);
+  EXPECT_NEAR(e.particles, 1000.0, 1e-9);
+  EXPECT_EQ(e.bonds, 0.0);
+  const double m = 2000.0 * M_PI * 1e-6 / 6.0, kn = M_PI * 0.01 * 1e9 / 4.0;
+  EXPECT_NEAR(e.critical_dt, std::sqrt(m / (12 * kn)), 1e-12 * e.critical_dt);
+  EXPECT_DOUBLE_EQ(e.dt, 0.5 * e.critical_dt);
+  EXPECT_DOUBLE_EQ(e.simulated_time, 0.02 * 0.1 / 0.03);
+  EXPECT_FALSE(format_estimate(e).empty());
+}
