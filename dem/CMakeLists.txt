@@ -19,4 +19,5 @@ file(GLOB ROCKDEM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/
 add_executable(rockdem ${ROCKDEM_APP_SOURCES})
 target_link_libraries(rockdem PRIVATE rockdem_core CLI11::CLI11)
 rockdem_target_defaults(rockdem)
+target_compile_definitions(rockdem PRIVATE ROCKDEM_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_run.py")
 set_target_properties(rockdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

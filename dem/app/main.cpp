@@ -10,6 +10,7 @@
 namespace rockdem::app {
 void add_schema_command(CLI::App& app);
 void add_check_command(CLI::App& app);
+void add_run_command(CLI::App& app);
 }  // namespace rockdem::app
 
 int main(int argc, char** argv) {
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   rockdem::app::add_schema_command(app);
   rockdem::app::add_check_command(app);
+  rockdem::app::add_run_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

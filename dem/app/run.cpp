@@ -1,0 +1,115 @@
+// rockdem run SCENE [--out DIR] [--set key=value ...] [--threads N]: the compression experiment.
+// Exit status: 0 done, 1 the run stopped on an error (what was recorded is kept), 2 bad input.
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <system_error>
+#include <unistd.h>
+#include <vector>
+
+#include "engine/simulation.h"
+#include "io/scene.h"
+#include "loading/compression_test.h"
+
+#ifndef ROCKDEM_PLOT_SCRIPT
+#define ROCKDEM_PLOT_SCRIPT "scripts/plot_run.py"
+#endif
+
+namespace rockdem::app {
+namespace {
+
+// The output directory must be creatable and writable before anything runs (nothing is written on error:
+// an existing directory is probed without leaving a file, a missing one is only checked for its parent).
+std::string output_problem(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p = fs::absolute(dir, ec);
+  while (!p.empty() && !fs::exists(p, ec)) p = p.parent_path();
+  if (p.empty()) return "no existing parent folder";
+  if (!fs::is_directory(p, ec)) return fmt::format("'{}' is not a folder", p.string());
+  if (access(p.c_str(), W_OK) != 0) return fmt::format("'{}' is not writable", p.string());
+  return {};
+}
+
+void print_results(const Summary& s) {
+  const auto& j = s.json();
+  auto num = [&](const char* a, const char* b) -> double {
+    return j.contains(a) && j[a].contains(b) && j[a][b].is_number() ? j[a][b].get<double>() : NAN;
+  };
+  fmt::print("  UCS                {:.1f} MPa at strain {:.3e}\n", num("results", "ucs_Pa") / 1e6, num("results", "peak_strain"));
+  fmt::print("  Young's modulus    {:.1f} GPa\n", num("results", "youngs_modulus_Pa") / 1e9);
+  fmt::print("  Poisson's ratio    {:.3f} (x {:.3f}, y {:.3f})\n", num("results", "poisson_ratio"),
+             num("results", "poisson_ratio_x"), num("results", "poisson_ratio_y"));
+  fmt::print("  bond breaks        {} ({} tensile, {} shear)\n", num("results", "breaks_total"),
+             num("results", "breaks_tensile"), num("results", "breaks_shear"));
+  fmt::print("  failure plane      {:.0f} deg to the axis\n", num("results", "failure_plane_angle_deg"));
+  fmt::print("  energy closure     {:.2e} (relative)\n", num("energy", "closure_error"));
+  fmt::print("  performance        {:.0f} steps in {:.1f} s, {:.3g} particle-steps/s, {} threads\n",
+             num("performance", "steps"), num("performance", "wall_s"), num("performance", "particle_steps_per_s"),
+             num("performance", "threads"));
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  struct Options {
+    std::string scene, out;
+    std::vector<std::string> overrides;
+    int threads = -1;
+    bool quiet = false;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("run", "Run a compression experiment and write its results");
+  cmd->add_option("scene", opt->scene, "scene file (TOML)")->required();
+  cmd->add_option("--out", opt->out, "output folder (default: the scene's output.directory)");
+  cmd->add_option("--set", opt->overrides, "override a key: --set dotted.key=value (repeatable)")->allow_extra_args(false);
+  cmd->add_option("--threads", opt->threads, "OpenMP threads (default: the scene's numerics.threads)")->check(CLI::Range(0, 1024));
+  cmd->add_flag("--quiet", opt->quiet, "no progress output");
+  cmd->callback([opt] {
+    Scene scene;
+    try {
+      scene = load_scene(opt->scene, opt->overrides);
+    } catch (const SceneError& e) {
+      fmt::print(stderr, "rockdem: {}\n", e.format());
+      throw CLI::RuntimeError(2);
+    }
+    const std::string out = opt->out.empty() ? scene.output.directory : opt->out;
+    if (!out.empty()) {
+      if (const std::string why = output_problem(out); !why.empty()) {
+        fmt::print(stderr, "rockdem: output folder '{}' cannot be written: {}\n", out, why);
+        throw CLI::RuntimeError(2);
+      }
+    }
+    RunOptions ro;
+    ro.out_dir = out;
+    ro.threads = opt->threads;
+    ro.log = opt->quiet ? nullptr : stdout;
+    RunResult r;
+    try {
+      r = run_compression_test(scene, ro);
+    } catch (const TimeStepError& e) {
+      fmt::print(stderr, "rockdem: {}: {}\n", scene.path, e.what());
+      throw CLI::RuntimeError(2);
+    } catch (const std::invalid_argument& e) {
+      fmt::print(stderr, "rockdem: {}: {}\n", scene.path, e.what());
+      throw CLI::RuntimeError(2);
+    }
+    if (!opt->quiet) print_results(r.summary);
+    if (!out.empty() && scene.output.figures && scene.output.hdf5) {
+      const std::string plot = fmt::format("/usr/bin/python3 '{}' '{}' >/dev/null", ROCKDEM_PLOT_SCRIPT, out);
+      if (std::system(plot.c_str()) != 0) fmt::print(stderr, "rockdem: figures could not be made ({})\n", plot);
+    }
+    if (!out.empty() && !opt->quiet) fmt::print("rockdem: results in {}\n", std::filesystem::absolute(out).string());
+    if (!r.completed) {
+      fmt::print(stderr, "rockdem: the run stopped early: {}\n", r.error);
+      throw CLI::RuntimeError(1);
+    }
+  });
+}
+
+}  // namespace rockdem::app

@@ -1,0 +1,463 @@
+#include "loading/compression_test.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "engine/simulation.h"
+#include "io/progress.h"
+#include "io/run_writer.h"
+#include "io/scene.h"
+#include "io/xdmf.h"
+#include "loading/protocol.h"
+#include "measure/ae_catalogue.h"
+#include "measure/failure_plane.h"
+#include "measure/kaiser.h"
+#include "measure/measurement_particles.h"
+#include "measure/stress_strain.h"
+#include "rockdem/version.h"
+#include "specimen/from_scene.h"
+#include "specimen/specimen_metrics.h"
+
+namespace rockdem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Series columns, one row per control interval. Energies in J, stresses in Pa.
+const std::vector<std::string> kSeriesColumns = {
+    "time", "step", "strain", "stress", "stress_top", "stress_bottom", "platen_imbalance",
+    "ae_count", "ae_tensile", "ae_shear", "intact_bonds", "nu", "nu_x", "nu_y",
+    "e_kinetic", "e_contact_strain", "e_bond_strain", "e_boundary_work", "e_dissipated", "e_bond_released",
+    "energy_closure", "kinetic_to_strain", "unbalanced_ratio", "loading", "cycle"};
+
+// One record per bond break (AE event).
+std::vector<TableColumn> event_columns() {
+  std::vector<TableColumn> c;
+  for (const char* n : {"time", "strain", "stress", "x", "y", "z", "nx", "ny", "nz", "fs_x", "fs_y", "fs_z",
+                        "normal_force", "twist_moment", "bending_moment", "sigma_max", "tau_max", "strain_energy",
+                        "angle_normal_deg", "angle_shear_deg"})
+    c.push_back({n, ColumnType::Float64});
+  for (const char* n : {"step", "mode", "bond", "a", "b"}) c.push_back({n, ColumnType::Int64});
+  return c;
+}
+
+SimulationParams simulation_params(const Scene& s, int threads) {
+  SimulationParams p;
+  p.density = s.material.density;
+  p.contact.law = s.material.contact_law == ContactLaw::HertzMindlin ? "hertz_mindlin" : "linear";
+  p.contact.youngs_modulus = s.material.youngs_modulus;
+  p.contact.stiffness_ratio = s.material.ks_over_kn;
+  p.contact.friction = s.material.friction;
+  p.contact.damping_ratio = s.material.resolved_damping_ratio();
+  p.contact.poisson_ratio = s.material.poisson_ratio;
+  p.bond.radius_multiplier = s.bonds.radius_multiplier;
+  p.bond.youngs_modulus = s.bonds.modulus;
+  p.bond.stiffness_ratio = s.bonds.stiffness_ratio;
+  p.integration.dt = s.numerics.fixed_dt.value_or(0.0);
+  p.integration.safety = s.numerics.safety_factor;
+  p.integration.local_damping = s.numerics.local_damping;
+  p.integration.skin = s.numerics.verlet_skin * s.specimen.mean_diameter;
+  p.integration.threads = threads;
+  return p;
+}
+
+// Least-squares slope of y on x over the samples with mask set (the incremental ratio Δy/Δx of seed 001).
+std::optional<double> slope(const std::vector<double>& x, const std::vector<double>& y, const std::vector<char>& mask) {
+  double mx = 0, my = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (mask[i]) { mx += x[i]; my += y[i]; ++n; }
+  if (n < 3) return std::nullopt;
+  mx /= static_cast<double>(n);
+  my /= static_cast<double>(n);
+  double sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (mask[i]) { sxx += (x[i] - mx) * (x[i] - mx); sxy += (x[i] - mx) * (y[i] - my); }
+  if (sxx <= 0) return std::nullopt;
+  return sxy / sxx;
+}
+
+class CompressionTest {
+ public:
+  CompressionTest(const Scene& scene, const RunOptions& opt) : s_(scene), opt_(opt) {}
+  RunResult run();
+
+ private:
+  void log(const std::string& msg) const {
+    if (opt_.log) fmt::print(opt_.log, "{}\n", msg);
+  }
+  void setup();
+  void record_row(const PlatenCommand& cmd);
+  void record_events(double t_prev, double strain_prev, double stress_prev);
+  void snapshot();
+  void summarise(RunResult& r);
+
+  const Scene& s_;
+  RunOptions opt_;
+  std::string out_;
+  Specimen specimen_;
+  std::unique_ptr<Simulation> sim_;
+  std::unique_ptr<RunWriter> writer_;
+  std::unique_ptr<LoadingProtocol> protocol_;
+  std::size_t bottom_ = 0, top_ = 0;
+  double h0_ = 0, area_ = 0;
+  measure::MeasurementSet mset_;
+  std::vector<Vec3> m_initial_, m_current_;
+  ControlState state_;
+  double stress_top_ = 0, stress_bottom_ = 0;
+  std::vector<measure::AeEvent> events_;
+  std::vector<std::uint32_t> bond_state_;
+  std::size_t tensile_ = 0, shear_ = 0;
+  // Series kept in memory for the summary (also streamed to the HDF5 file).
+  std::vector<double> t_, strain_, stress_, ae_, ex_, ey_, ke_ratio_, unbalanced_, imbalance_, closure_;
+  std::vector<char> loading_;
+  std::vector<int> cycle_;
+  double genesis_s_ = 0, loop_s_ = 0;
+  double next_snapshot_ = 0;
+  Clock::time_point last_flush_;
+  std::string stop_reason_;
+  bool writer_enabled_ = true;
+};
+
+void CompressionTest::setup() {
+  const auto t0 = Clock::now();
+  specimen_ = specimen_from_scene(s_);
+  genesis_s_ = seconds_since(t0);
+  if (specimen_.provenance.code_version.empty())
+    specimen_.provenance.code_version = fmt::format("rockdem {} ({})", kVersion, kGitRevision);
+  const int threads = opt_.threads >= 0 ? opt_.threads : s_.numerics.threads;
+  sim_ = std::make_unique<Simulation>(specimen_, simulation_params(s_, threads));
+
+  // Platens touch the outermost particles: the bottom one fixed, the top one driven by the protocol.
+  double zlo = INFINITY, zhi = -INFINITY;
+  for (std::size_t k = 0; k < sim_->size(); ++k) {
+    zlo = std::min(zlo, sim_->position(k).z() - sim_->radius(k));
+    zhi = std::max(zhi, sim_->position(k).z() + sim_->radius(k));
+  }
+  bottom_ = sim_->add_wall(Vec3(0, 0, zlo), Vec3::UnitZ());
+  top_ = sim_->add_wall(Vec3(0, 0, zhi), -Vec3::UnitZ());
+  h0_ = zhi - zlo;
+  const Vec3 size = specimen_.box.size();
+  area_ = measure::effective_area(size.x(), size.y(), s_.specimen.mean_diameter, s_.measurement.area_beta);
+  protocol_ = make_protocol(s_.loading);
+
+  if (s_.measurement.particles_per_face > 0) {
+    std::vector<Vec3> x(sim_->size());
+    std::vector<double> r(sim_->size());
+    for (std::size_t k = 0; k < sim_->size(); ++k) { x[k] = sim_->position(k); r[k] = sim_->radius(k); }
+    mset_ = measure::select_measurement_particles(x, r, specimen_.box, s_.measurement.particles_per_face);
+    m_initial_ = x;
+    m_current_ = x;
+  }
+  bond_state_.assign(specimen_.bonds.size(), 0);
+
+  if (s_.output.hdf5 && writer_enabled_) {
+    RunLayout layout;
+    layout.series_columns = kSeriesColumns;
+    layout.event_columns = event_columns();
+    writer_ = std::make_unique<RunWriter>(out_ + "/run.h5", layout, s_.text, s_.resolved_toml());
+    writer_->write_specimen(specimen_);
+    writer_->flush();
+  }
+  last_flush_ = Clock::now();
+}
+
+void CompressionTest::record_events(double t_prev, double strain_prev, double stress_prev) {
+  const double t_now = sim_->time();
+  for (const BreakEvent& b : sim_->new_break_events()) {
+    // Strain and stress at the event, interpolated in time within the control interval.
+    const double w = t_now > t_prev ? (b.time - t_prev) / (t_now - t_prev) : 1.0;
+    measure::AeEvent e;
+    e.time = b.time;
+    e.strain = strain_prev + w * (state_.strain - strain_prev);
+    e.stress = stress_prev + w * (state_.stress - stress_prev);
+    e.position = b.point;
+    e.normal = b.normal;
+    e.shear_force = b.shear_force;
+    e.mode = b.mode == BreakMode::Tensile ? measure::BreakMode::Tensile : measure::BreakMode::Shear;
+    (b.mode == BreakMode::Tensile ? tensile_ : shear_)++;
+    if (b.bond < bond_state_.size()) bond_state_[b.bond] = b.mode == BreakMode::Tensile ? 1 : 2;
+    events_.push_back(e);
+    if (writer_) {
+      const double an = measure::angle_to_horizontal_deg(b.normal), as = measure::angle_to_horizontal_deg(b.shear_force);
+      writer_->append_event({e.time, e.strain, e.stress, b.point.x(), b.point.y(), b.point.z(), b.normal.x(),
+                             b.normal.y(), b.normal.z(), b.shear_force.x(), b.shear_force.y(), b.shear_force.z(),
+                             b.normal_force, b.twist_moment, b.bending_moment.norm(), b.sigma_max, b.tau_max,
+                             b.strain_energy, an, as, static_cast<double>(b.step),
+                             b.mode == BreakMode::Tensile ? 0.0 : 1.0, static_cast<double>(b.bond),
+                             static_cast<double>(b.a), static_cast<double>(b.b)});
+    }
+  }
+}
+
+void CompressionTest::record_row(const PlatenCommand& cmd) {
+  const EnergyBalance e = sim_->energy();
+  const double strain_energy = e.contact_strain + e.bond_strain;
+  const double kinetic = e.kinetic_translational + e.kinetic_rotational;
+  const double ke_ratio = strain_energy > 0 ? kinetic / strain_energy : 0.0;
+  const double mean_f = 0.5 * (stress_top_ + stress_bottom_);
+  const double imbalance = mean_f > 0 ? std::abs(stress_top_ - stress_bottom_) / mean_f : 0.0;
+  const double unbalanced = sim_->unbalanced_force_ratio();
+  measure::PoissonRatio nu;
+  measure::LateralStrain lat;
+  if (!mset_.empty()) {
+    for (std::size_t k = 0; k < sim_->size(); ++k) m_current_[k] = sim_->position(k);
+    lat = measure::lateral_strain(mset_, m_initial_, m_current_);
+    nu = measure::poisson_ratio(lat, state_.strain);
+  }
+  const double ae = static_cast<double>(events_.size());
+  t_.push_back(state_.time);
+  strain_.push_back(state_.strain);
+  stress_.push_back(state_.stress);
+  ae_.push_back(ae);
+  ex_.push_back(lat.ex);
+  ey_.push_back(lat.ey);
+  ke_ratio_.push_back(ke_ratio);
+  unbalanced_.push_back(unbalanced);
+  imbalance_.push_back(imbalance);
+  closure_.push_back(e.relative_closure_error());
+  loading_.push_back(cmd.phase == PlatenPhase::Unload ? 0 : 1);
+  cycle_.push_back(cmd.cycle);
+  if (writer_)
+    writer_->append_series({state_.time, static_cast<double>(sim_->step_count()), state_.strain, state_.stress,
+                            stress_top_, stress_bottom_, imbalance, ae, static_cast<double>(tensile_),
+                            static_cast<double>(shear_), static_cast<double>(sim_->intact_bonds()), nu.nu, nu.nu_x,
+                            nu.nu_y, kinetic, e.contact_strain, e.bond_strain, e.boundary_work, e.dissipated(),
+                            e.bond_released, e.closure_error(), ke_ratio, unbalanced,
+                            cmd.phase == PlatenPhase::Unload ? 0.0 : 1.0, static_cast<double>(cmd.cycle)});
+}
+
+void CompressionTest::snapshot() {
+  if (!writer_) return;
+  SnapshotData d;
+  d.step = sim_->step_count();
+  d.time = sim_->time();
+  d.strain = state_.strain;
+  d.stress = state_.stress;
+  const std::size_t n = sim_->size();
+  d.id.resize(n);
+  d.radius.resize(n);
+  d.broken_bonds.resize(n);
+  d.position.resize(3 * n);
+  d.velocity.resize(3 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    d.id[k] = sim_->id(k);
+    d.radius[k] = sim_->radius(k);
+    d.broken_bonds[k] = sim_->broken_bond_count(k);
+    for (int a = 0; a < 3; ++a) {
+      d.position[3 * k + a] = sim_->position(k)[a];
+      d.velocity[3 * k + a] = sim_->velocity(k)[a];
+    }
+  }
+  d.bond_state = bond_state_;
+  writer_->write_snapshot(d);
+  if (s_.output.xdmf) write_xdmf(out_ + "/run.xdmf", "run.h5", writer_->snapshots());
+  last_flush_ = Clock::now();
+}
+
+RunResult CompressionTest::run() {
+  RunResult r;
+  out_ = opt_.out_dir.empty() ? s_.output.directory : opt_.out_dir;
+  r.out_dir = out_;
+  // An empty output directory means: write nothing at all.
+  if (out_.empty()) writer_enabled_ = false;
+  else std::filesystem::create_directories(out_);
+  setup();
+  log(fmt::format("rockdem: {} particles, {} bonds, dt = {:.3e} s (critical {:.3e} s), {} threads, genesis {:.1f} s",
+                  sim_->size(), sim_->bond_total(), sim_->dt(), sim_->critical_dt(), sim_->threads(), genesis_s_));
+
+  const double interval = s_.measurement.series_interval;
+  const auto steps_per_interval = std::max<std::int64_t>(1, std::llround(interval / sim_->dt()));
+  ProgressReporter progress(opt_.log ? opt_.log : stderr, s_.output.progress_interval);
+  const bool show_progress = opt_.log != nullptr;
+  PlatenCommand cmd;
+  record_row(cmd);
+  snapshot();
+  next_snapshot_ = s_.output.snapshot_interval;
+  const auto t0 = Clock::now();
+  r.completed = true;
+  while (true) {
+    cmd = protocol_->update(state_);
+    if (cmd.phase == PlatenPhase::Done) {
+      stop_reason_ = cmd.reason;
+      break;
+    }
+    const double vz = cmd.phase == PlatenPhase::Load ? -cmd.speed : cmd.speed;
+    sim_->set_wall_velocity(top_, Vec3(0, 0, vz));
+    const double t_prev = state_.time, strain_prev = state_.strain, stress_prev = state_.stress;
+    try {
+      sim_->step(steps_per_interval);
+    } catch (const BlowUpError& e) {
+      r.completed = false;
+      r.error = e.what();
+      stop_reason_ = "blow-up";
+      log(fmt::format("rockdem: run stopped: {}", e.what()));
+      break;
+    }
+    const double gap = sim_->wall_position(top_).z() - sim_->wall_position(bottom_).z();
+    stress_top_ = sim_->wall_normal_force(top_) / area_;
+    stress_bottom_ = sim_->wall_normal_force(bottom_) / area_;
+    state_.time = sim_->time();
+    state_.strain = (h0_ - gap) / h0_;
+    // The axial stress is the mean of the two platens; their difference is a quasi-static indicator.
+    state_.stress = 0.5 * (stress_top_ + stress_bottom_);
+    state_.peak_stress = std::max(state_.peak_stress, state_.stress);
+    record_events(t_prev, strain_prev, stress_prev);
+    record_row(cmd);
+    if (state_.time + 1e-12 >= next_snapshot_) {
+      snapshot();
+      next_snapshot_ += s_.output.snapshot_interval;
+    }
+    if (writer_ && seconds_since(last_flush_) > s_.output.flush_interval) {
+      writer_->flush();
+      last_flush_ = Clock::now();
+    }
+    if (show_progress)
+      progress.update({sim_->step_count(), state_.time, state_.strain, state_.stress,
+                       static_cast<std::int64_t>(events_.size()), std::min(1.0, state_.strain / s_.loading.strain_limit)});
+  }
+  loop_s_ = seconds_since(t0);
+  if (show_progress)
+    progress.finish({sim_->step_count(), state_.time, state_.strain, state_.stress,
+                     static_cast<std::int64_t>(events_.size()), 1.0});
+  snapshot();
+  summarise(r);
+  if (writer_) writer_->flush();
+  if (!out_.empty()) r.summary.write(out_ + "/summary.json");
+  return r;
+}
+
+void CompressionTest::summarise(RunResult& r) {
+  Summary& S = r.summary;
+  S.set("rockdem.version", fmt::format("{} ({})", kVersion, kGitRevision));
+  S.set("scene.path", s_.path);
+  S.set("specimen.particles", sim_->size());
+  S.set("specimen.bonds", specimen_.bonds.size());
+  S.set("specimen.porosity", box_porosity(specimen_));
+  S.set("specimen.packing", specimen_.provenance.packing);
+  S.set("specimen.seed", specimen_.provenance.seed);
+  S.set("specimen.effective_area_m2", area_);
+  S.set("specimen.height_m", h0_);
+
+  // The stress-strain curve of the first loading (cyclic runs: the envelope's first branch).
+  std::vector<double> e1, s1;
+  for (std::size_t i = 0; i < strain_.size(); ++i)
+    if (cycle_[i] == 0 && loading_[i]) { e1.push_back(strain_[i]); s1.push_back(stress_[i]); }
+  measure::ModulusWindow win{s_.measurement.modulus_fit_from, s_.measurement.modulus_fit_to, 0.02};
+  const measure::CurveSummary c = measure::summarise_curve(e1, s1, win);
+  const auto peak = std::max_element(stress_.begin(), stress_.end());
+  const std::size_t ip = static_cast<std::size_t>(peak - stress_.begin());
+  S.set("results.ucs_Pa", *peak);
+  S.set("results.peak_strain", strain_[ip]);
+  S.set("results.peak_time_s", t_[ip]);
+  S.set("results.youngs_modulus_Pa", c.valid ? c.youngs_modulus : NAN);
+  S.set("results.youngs_modulus_method",
+        fmt::format("least-squares slope of the first loading over stress in [{:g}, {:g}] x peak", win.lower, win.upper));
+  S.set("results.youngs_modulus_r2", c.fit_r2);
+  S.set("results.linear_end_strain", c.linear_end_strain);
+
+  // Poisson's ratio: slope of lateral on axial strain over the same window (ν = −Δε_lat / Δε_ax, seed 001).
+  if (!mset_.empty()) {
+    std::vector<char> mask(strain_.size(), 0);
+    for (std::size_t i = 0; i <= ip && i < strain_.size(); ++i)
+      mask[i] = cycle_[i] == 0 && loading_[i] && stress_[i] >= win.lower * c.ucs && stress_[i] <= win.upper * c.ucs;
+    std::vector<double> em(strain_.size());
+    for (std::size_t i = 0; i < em.size(); ++i) em[i] = 0.5 * (ex_[i] + ey_[i]);
+    const auto nx = slope(strain_, ex_, mask), ny = slope(strain_, ey_, mask), nm = slope(strain_, em, mask);
+    S.set("results.poisson_ratio", nm ? *nm : NAN);
+    S.set("results.poisson_ratio_x", nx ? *nx : NAN);
+    S.set("results.poisson_ratio_y", ny ? *ny : NAN);
+    S.set("results.poisson_method", "slope of lateral strain on axial strain over the modulus window");
+  }
+
+  S.set("results.breaks_total", events_.size());
+  S.set("results.breaks_tensile", tensile_);
+  S.set("results.breaks_shear", shear_);
+  S.set("results.tensile_fraction", events_.empty() ? 0.0 : static_cast<double>(tensile_) / static_cast<double>(events_.size()));
+  std::size_t pre_peak = 0;
+  for (const auto& e : events_) pre_peak += e.time <= t_[ip];
+  S.set("results.breaks_before_peak", pre_peak);
+
+  // Orientation histograms (seed 001 Fig. 5).
+  const auto h = measure::orientation_histograms(events_, 10.0);
+  S.set("results.orientation.bin_edges_deg", h.tensile_normal.edges_deg);
+  S.set("results.orientation.tensile_normal", h.tensile_normal.counts);
+  S.set("results.orientation.shear_force", h.shear_force.counts);
+
+  // The macro-fracture from the post-peak breaks.
+  std::vector<Vec3> post;
+  for (const auto& e : events_)
+    if (e.time > t_[ip]) post.push_back(e.position);
+  const measure::PlaneFit plane = measure::fit_failure_plane(post);
+  S.set("results.failure_plane_angle_deg", plane.valid && post.size() >= 10 ? plane.angle_to_axis_deg : NAN);
+  S.set("results.failure_plane_planarity", plane.planarity);
+  S.set("results.failure_plane_points", post.size());
+
+  // Kaiser effect (cyclic runs).
+  if (s_.loading.protocol == Protocol::Cyclic) {
+    measure::KaiserSettings ks;
+    const auto cycles = measure::kaiser_analysis(stress_, ae_, loading_, ks);
+    S.set("kaiser", nlohmann::json::array());
+    for (const auto& k : cycles)
+      S.append("kaiser", {{"cycle", k.cycle}, {"previous_max_stress_Pa", k.previous_max_stress},
+                          {"onset_stress_Pa", k.onset_found ? k.onset_stress : NAN},
+                          {"felicity_ratio", k.onset_found ? k.felicity_ratio : NAN}, {"onset_found", k.onset_found}});
+    S.set("kaiser_method", fmt::format("AE onset: first sample of a reload with >= {} events since the reload began",
+                                       ks.onset_events));
+  }
+
+  // Quasi-static indicators: worst value before the peak.
+  double ke = 0, ub = 0, im = 0;
+  for (std::size_t i = 1; i <= ip; ++i) {
+    // Skip the first samples of loading, where the stress is still tiny and ratios are meaningless.
+    if (stress_[i] < 0.1 * *peak) continue;
+    ke = std::max(ke, ke_ratio_[i]);
+    ub = std::max(ub, unbalanced_[i]);
+    im = std::max(im, imbalance_[i]);
+  }
+  S.set("quasi_static.max_kinetic_to_strain_before_peak", ke);
+  S.set("quasi_static.max_unbalanced_ratio_before_peak", ub);
+  S.set("quasi_static.max_platen_imbalance_before_peak", im);
+
+  const EnergyBalance en = sim_->energy();
+  S.set("energy.boundary_work_J", en.boundary_work);
+  S.set("energy.stored_J", en.stored());
+  S.set("energy.dissipated_J", en.dissipated());
+  S.set("energy.bond_released_J", en.bond_released);
+  S.set("energy.closure_error", en.relative_closure_error());
+  S.set("energy.closure_error_J", en.closure_error());
+
+  S.set("run.completed", r.completed);
+  S.set("run.stop_reason", stop_reason_);
+  if (!r.completed) S.set("run.error", r.error);
+  S.set("run.simulated_time_s", sim_->time());
+  S.set("run.dt_s", sim_->dt());
+  S.set("run.critical_dt_s", sim_->critical_dt());
+  S.set("performance.steps", sim_->step_count());
+  S.set("performance.wall_s", loop_s_);
+  S.set("performance.genesis_s", genesis_s_);
+  S.set("performance.threads", sim_->threads());
+  S.set("performance.particle_steps_per_s",
+        loop_s_ > 0 ? static_cast<double>(sim_->size()) * static_cast<double>(sim_->step_count()) / loop_s_ : 0.0);
+  if (writer_) {
+    S.set("outputs.hdf5", out_ + "/run.h5");
+    if (s_.output.xdmf) S.set("outputs.xdmf", out_ + "/run.xdmf");
+  }
+}
+
+}  // namespace
+
+RunResult run_compression_test(const Scene& scene, const RunOptions& options) {
+  CompressionTest test(scene, options);
+  return test.run();
+}
+
+}  // namespace rockdem

@@ -1,0 +1,44 @@
+#include "loading/protocol.h"
+
+#include <fmt/core.h>
+
+#include <stdexcept>
+
+#include "io/scene.h"
+#include "loading/cyclic.h"
+#include "loading/monotonic.h"
+
+namespace rockdem {
+
+bool StopCriterion::reached(const ControlState& s, std::string* reason) const {
+  if (s.strain >= strain_limit) {
+    if (reason) *reason = fmt::format("strain limit {:g} reached", strain_limit);
+    return true;
+  }
+  if (s.peak_stress > min_peak && s.stress < post_peak_fraction * s.peak_stress) {
+    if (reason) *reason = fmt::format("stress fell below {:g} of the peak", post_peak_fraction);
+    return true;
+  }
+  return false;
+}
+
+std::unique_ptr<LoadingProtocol> make_protocol(const LoadingParams& p) {
+  StopCriterion stop;
+  stop.strain_limit = p.strain_limit;
+  stop.post_peak_fraction = p.post_peak_fraction;
+  switch (p.protocol) {
+    case Protocol::Monotonic:
+      return std::make_unique<MonotonicProtocol>(p.platen_speed, stop);
+    case Protocol::Cyclic: {
+      const auto& c = p.cyclic;
+      const double load = c.load_speed > 0 ? c.load_speed : p.platen_speed;
+      const double unload = c.unload_speed > 0 ? c.unload_speed : p.platen_speed;
+      const double reload = c.reload_speed > 0 ? c.reload_speed : load;
+      return std::make_unique<CyclicProtocol>(c.target_stresses(), c.holding_stress,
+                                              CyclicProtocol::Speeds{load, unload, reload}, c.to_failure, stop);
+    }
+  }
+  throw std::invalid_argument("loading.protocol: unknown protocol; known: monotonic, cyclic");
+}
+
+}  // namespace rockdem

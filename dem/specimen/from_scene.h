@@ -1,0 +1,17 @@
+#pragma once
+// The specimen a scene asks for: read from specimen.file, or generated (regular lattice or random dense
+// packing), bonded with strengths drawn from the scene's distributions. Reproducible from the scene seed.
+#include "specimen/bond_strength.h"
+#include "specimen/specimen.h"
+
+namespace rockdem {
+
+struct Scene;
+
+// The bond-strength model of the scene's [bonds] section (tensile law, truncation window, shear mode).
+StrengthModel strength_model_from_scene(const Scene& scene);
+
+// Builds (or reads) the specimen. Bonds are dropped when bonds.enabled is false.
+Specimen specimen_from_scene(const Scene& scene);
+
+}  // namespace rockdem
