@@ -10,7 +10,7 @@ PACKAGES=(
   # fixed dependencies
   libeigen3-dev libgsl-dev libhdf5-dev libdeal.ii-dev
   # well-kept helpers
-  libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev
+  libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   # MPI launcher for the FEM reference and ensembles (deal.II is built against Open MPI)
   openmpi-bin libopenmpi-dev

@@ -1,0 +1,44 @@
+#pragma once
+// Progress of a run: on a terminal one line rewritten in place (strain, stress, AE count, ETA); when the
+// output is not a terminal (a log file, CI), plain lines at most every `interval_s` seconds of wall time.
+// Wall time is used for display only and never feeds back into the simulation.
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+namespace rockdem {
+
+struct ProgressState {
+  std::int64_t step = 0;
+  double time = 0.0;        // s, simulated
+  double strain = 0.0;      // -
+  double stress = 0.0;      // Pa
+  std::int64_t ae_count = 0;
+  double fraction = 0.0;    // of the run done, in [0, 1] (e.g. strain / strain limit): gives the ETA
+};
+
+class ProgressReporter {
+ public:
+  enum class Style { Auto, Terminal, Plain };
+  // interval_s: between plain lines; terminal_interval_s: between rewrites of the terminal line.
+  ProgressReporter(std::FILE* out, double interval_s, Style style = Style::Auto, double terminal_interval_s = 0.1);
+  // Reports if due (the first call always reports).
+  void update(const ProgressState& s);
+  // The final report, always printed, ending the terminal line.
+  void finish(const ProgressState& s);
+  bool terminal() const { return terminal_; }
+  // The text of one report, without line control characters.
+  static std::string line(const ProgressState& s, double elapsed_s);
+
+ private:
+  void print(const ProgressState& s, bool final);
+  std::FILE* out_;
+  double interval_s_;
+  double terminal_interval_s_;
+  bool terminal_;
+  std::chrono::steady_clock::time_point start_, last_;
+  bool printed_ = false;
+};
+
+}  // namespace rockdem
