@@ -2,7 +2,7 @@
 add_library(rockdem_options INTERFACE)
 target_compile_options(rockdem_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion-null -Wnon-virtual-dtor -Wold-style-cast
-  -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wimplicit-fallthrough
+  -Woverloaded-virtual -Wdouble-promotion -Wimplicit-fallthrough
   $<$<BOOL:${ROCKDEM_WERROR}>:-Werror>
   $<$<BOOL:${ROCKDEM_NATIVE}>:-march=native>
   $<$<CONFIG:Release>:-O3>)

@@ -2,7 +2,7 @@
 """Figures of one rockdem run (matplotlib, Debian's python3-matplotlib and python3-h5py).
 
 Usage: /usr/bin/python3 scripts/plot_run.py RUN_DIR
-Reads RUN_DIR/run.h5 (layout: docs/architecture.md, "Run file") and writes PNG files into RUN_DIR:
+Reads RUN_DIR/run.h5 (layout: dem/io/run_writer.h) and writes PNG files into RUN_DIR:
   stress_strain_ae.png   stress and cumulative AE count against axial strain (seed 000 Fig. 2b, seed 001 Fig. 2)
   poisson.png            Poisson's ratio nu, nu_x, nu_y against axial strain (seed 001 Fig. 4)
   orientation.png        orientation histograms of tensile and shear breaks (seed 001 Fig. 5)
@@ -99,12 +99,10 @@ def plot_orientation(f, out):
 
 
 def plot_broken(f, out):
-    if "snapshots" not in f or len(f["snapshots"]) == 0:
+    if "snapshots/position" not in f or f["snapshots/position"].shape[0] == 0:
         return
-    last = sorted(f["snapshots"].keys())[-1]
-    g = f["snapshots"][last]
-    x = np.asarray(g["position"])
-    broken = np.asarray(g["broken_bonds"]) if "broken_bonds" in g else np.zeros(len(x))
+    x = np.asarray(f["snapshots/position"][-1])
+    broken = np.asarray(f["snapshots/broken_bonds"][-1]) if "snapshots/broken_bonds" in f else np.zeros(len(x))
     fig = plt.figure(figsize=(8, 5))
     for k, (i, j, label) in enumerate(((0, 2, "x"), (1, 2, "y"))):
         ax = fig.add_subplot(1, 2, k + 1)

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 #include <system_error>
@@ -39,7 +40,7 @@ std::string output_problem(const std::string& dir) {
 void print_results(const Summary& s) {
   const auto& j = s.json();
   auto num = [&](const char* a, const char* b) -> double {
-    return j.contains(a) && j[a].contains(b) && j[a][b].is_number() ? j[a][b].get<double>() : NAN;
+    return j.contains(a) && j[a].contains(b) && j[a][b].is_number() ? j[a][b].get<double>() : std::numeric_limits<double>::quiet_NaN();
   };
   fmt::print("  UCS                {:.1f} MPa at strain {:.3e}\n", num("results", "ucs_Pa") / 1e6, num("results", "peak_strain"));
   fmt::print("  Young's modulus    {:.1f} GPa\n", num("results", "youngs_modulus_Pa") / 1e9);

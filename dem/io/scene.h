@@ -43,8 +43,8 @@ class SceneError : public std::runtime_error {
 // ------------------------------------------------------------------------------------------- sections
 enum class Packing { SimpleCubic, Fcc, Hcp, RandomDense };
 enum class SizeDistribution { Uniform, TruncatedNormal };
-enum class ContactLaw { Linear, HertzMindlin };
-enum class BondLaw { ParallelBond };
+enum class ContactModel { Linear, HertzMindlin };
+enum class BondModel { ParallelBond };
 enum class StrengthLaw { Normal, Weibull };
 enum class ShearStrengthMode { Ratio, Distribution };
 enum class Protocol { Monotonic, Cyclic };
@@ -73,7 +73,7 @@ struct MaterialParams {
   std::optional<double> restitution;    // -, e; converted to a damping ratio (see damping_ratio())
   std::optional<double> damping_ratio;  // -, zeta of the normal dashpot, when given directly
   double ks_over_kn = 0.2;      // -, Ks / Kn (seed 001)
-  ContactLaw contact_law = ContactLaw::Linear;
+  ContactModel contact_law = ContactModel::Linear;
   double poisson_ratio = 0.25;  // -, particle Poisson ratio (hertz_mindlin only)
 
   // zeta = -ln e / sqrt(pi^2 + ln^2 e) for a linear spring-dashpot (VALIDATION_NOTES "Time step").
@@ -90,9 +90,9 @@ struct StrengthDistributionParams {
   double window_max = 1.2;           // -, upper truncation bound as a fraction of the mean
 };
 
-struct BondParams {
+struct BondsParams {
   bool enabled = true;
-  BondLaw law = BondLaw::ParallelBond;
+  BondModel law = BondModel::ParallelBond;
   double radius_multiplier = 1.0;    // -, lambda-bar (Potyondy & Cundall 2004)
   double modulus = 0.0;              // Pa, E-bar
   double stiffness_ratio = 5.0;      // -, kappa-bar = kn-bar / ks-bar
@@ -165,7 +165,7 @@ struct SourceLocation {
 struct Scene {
   SpecimenParams specimen;
   MaterialParams material;
-  BondParams bonds;
+  BondsParams bonds;
   LoadingParams loading;
   MeasurementParams measurement;
   OutputParams output;

@@ -371,7 +371,7 @@ std::optional<std::string> irrelevance(const Scene& s, const std::string& key) {
     return "specimen.packing is a regular lattice (d = D, porosity fixed by the lattice)";
   if (key == "specimen.size_std" && sp.size_distribution != SizeDistribution::TruncatedNormal)
     return "specimen.size_distribution = \"uniform\"";
-  if (key == "material.poisson_ratio" && s.material.contact_law != ContactLaw::HertzMindlin)
+  if (key == "material.poisson_ratio" && s.material.contact_law != ContactModel::HertzMindlin)
     return "material.contact_law = \"linear\"";
   if (key == "material.restitution" && s.material.damping_ratio) return "material.damping_ratio is given";
   if (starts_with(key, "bonds.") && key != "bonds.enabled" && !s.bonds.enabled) return "bonds.enabled = false";

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -29,6 +30,7 @@ namespace rockdem {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // Series columns, one row per control interval. Energies in J, stresses in Pa.
@@ -52,7 +54,7 @@ std::vector<TableColumn> event_columns() {
 SimulationParams simulation_params(const Scene& s, int threads) {
   SimulationParams p;
   p.density = s.material.density;
-  p.contact.law = s.material.contact_law == ContactLaw::HertzMindlin ? "hertz_mindlin" : "linear";
+  p.contact.law = s.material.contact_law == ContactModel::HertzMindlin ? "hertz_mindlin" : "linear";
   p.contact.youngs_modulus = s.material.youngs_modulus;
   p.contact.stiffness_ratio = s.material.ks_over_kn;
   p.contact.friction = s.material.friction;
@@ -163,9 +165,7 @@ void CompressionTest::setup() {
     RunLayout layout;
     layout.series_columns = kSeriesColumns;
     layout.event_columns = event_columns();
-    writer_ = std::make_unique<RunWriter>(out_ + "/run.h5", layout, s_.text, s_.resolved_toml());
-    writer_->write_specimen(specimen_);
-    writer_->flush();
+    writer_ = std::make_unique<RunWriter>(out_ + "/run.h5", layout, s_.text, s_.resolved_toml(), specimen_);
   }
   last_flush_ = Clock::now();
 }
@@ -358,7 +358,7 @@ void CompressionTest::summarise(RunResult& r) {
   S.set("results.ucs_Pa", *peak);
   S.set("results.peak_strain", strain_[ip]);
   S.set("results.peak_time_s", t_[ip]);
-  S.set("results.youngs_modulus_Pa", c.valid ? c.youngs_modulus : NAN);
+  S.set("results.youngs_modulus_Pa", c.valid ? c.youngs_modulus : kNaN);
   S.set("results.youngs_modulus_method",
         fmt::format("least-squares slope of the first loading over stress in [{:g}, {:g}] x peak", win.lower, win.upper));
   S.set("results.youngs_modulus_r2", c.fit_r2);
@@ -372,9 +372,9 @@ void CompressionTest::summarise(RunResult& r) {
     std::vector<double> em(strain_.size());
     for (std::size_t i = 0; i < em.size(); ++i) em[i] = 0.5 * (ex_[i] + ey_[i]);
     const auto nx = slope(strain_, ex_, mask), ny = slope(strain_, ey_, mask), nm = slope(strain_, em, mask);
-    S.set("results.poisson_ratio", nm ? *nm : NAN);
-    S.set("results.poisson_ratio_x", nx ? *nx : NAN);
-    S.set("results.poisson_ratio_y", ny ? *ny : NAN);
+    S.set("results.poisson_ratio", nm ? *nm : kNaN);
+    S.set("results.poisson_ratio_x", nx ? *nx : kNaN);
+    S.set("results.poisson_ratio_y", ny ? *ny : kNaN);
     S.set("results.poisson_method", "slope of lateral strain on axial strain over the modulus window");
   }
 
@@ -397,7 +397,7 @@ void CompressionTest::summarise(RunResult& r) {
   for (const auto& e : events_)
     if (e.time > t_[ip]) post.push_back(e.position);
   const measure::PlaneFit plane = measure::fit_failure_plane(post);
-  S.set("results.failure_plane_angle_deg", plane.valid && post.size() >= 10 ? plane.angle_to_axis_deg : NAN);
+  S.set("results.failure_plane_angle_deg", plane.valid && post.size() >= 10 ? plane.angle_to_axis_deg : kNaN);
   S.set("results.failure_plane_planarity", plane.planarity);
   S.set("results.failure_plane_points", post.size());
 
@@ -408,8 +408,8 @@ void CompressionTest::summarise(RunResult& r) {
     S.set("kaiser", nlohmann::json::array());
     for (const auto& k : cycles)
       S.append("kaiser", {{"cycle", k.cycle}, {"previous_max_stress_Pa", k.previous_max_stress},
-                          {"onset_stress_Pa", k.onset_found ? k.onset_stress : NAN},
-                          {"felicity_ratio", k.onset_found ? k.felicity_ratio : NAN}, {"onset_found", k.onset_found}});
+                          {"onset_stress_Pa", k.onset_found ? k.onset_stress : kNaN},
+                          {"felicity_ratio", k.onset_found ? k.felicity_ratio : kNaN}, {"onset_found", k.onset_found}});
     S.set("kaiser_method", fmt::format("AE onset: first sample of a reload with >= {} events since the reload began",
                                        ks.onset_events));
   }

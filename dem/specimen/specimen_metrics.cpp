@@ -188,7 +188,7 @@ std::size_t remove_floaters(Specimen& s, unsigned min_contacts, double gap_toler
   }
 }
 
-SpecimenMetrics measure(const Specimen& s, double gap_tolerance, unsigned min_contacts, double margin) {
+SpecimenMetrics measure_specimen(const Specimen& s, double gap_tolerance, unsigned min_contacts, double margin) {
   SpecimenMetrics m;
   m.particles = s.size();
   m.bonds = s.bonds.size();

@@ -53,6 +53,6 @@ struct SpecimenMetrics {
 };
 
 // All of the above; margin defaults to one maximum diameter when negative.
-SpecimenMetrics measure(const Specimen& s, double gap_tolerance, unsigned min_contacts, double margin = -1.0);
+SpecimenMetrics measure_specimen(const Specimen& s, double gap_tolerance, unsigned min_contacts, double margin = -1.0);
 
 }  // namespace rockdem

@@ -83,7 +83,7 @@ TEST(SpecimenMetrics, MeasureSummarisesALattice) {
   p.lattice = Lattice::FaceCentredCubic;
   p.radius = 3.5e-3;
   const Specimen s = regular_packing(p);
-  const SpecimenMetrics m = measure(s, 1e-6 * p.radius, 3);
+  const SpecimenMetrics m = measure_specimen(s, 1e-6 * p.radius, 3);
   EXPECT_EQ(m.particles, s.size());
   EXPECT_EQ(m.bonds, s.bonds.size());
   EXPECT_DOUBLE_EQ(m.bonds_per_particle, m.coordination);
