@@ -1,0 +1,97 @@
+// Regression: a full compression run of a small bonded FCC block through `rockdem run`, checked against
+// stored references, read back with h5py, and repeated with 1 and 2 threads for bitwise identity.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "io/hdf5_file.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kSource = ROCKDEM_SOURCE_DIR;
+const std::string kBinary = ROCKDEM_BINARY;
+const std::string kScene = kSource + "/tests/regression/scenes/small_fcc.toml";
+
+fs::path run(const std::string& name, const std::string& extra) {
+  const fs::path out = fs::temp_directory_path() / ("rockdem_regression_" + name);
+  fs::remove_all(out);
+  const std::string cmd = "'" + kBinary + "' run '" + kScene + "' --quiet --out '" + out.string() + "' " + extra;
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  return out;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+// A number at a dotted path ("results.ucs_Pa"), or at a flat key of that name (the reference file).
+double at(const nlohmann::json& j, const std::string& dotted) {
+  if (j.contains(dotted)) return j[dotted].get<double>();
+  const auto dot = dotted.find('.');
+  return j.at(dotted.substr(0, dot)).at(dotted.substr(dot + 1)).get<double>();
+}
+
+}  // namespace
+
+TEST(RegressionSmallFcc, FullRunMatchesReferenceAndH5pyReadsIt) {
+  const fs::path out = run("reference", "--threads 1");
+  const auto s = read_json(out / "summary.json");
+  const auto ref = read_json(kSource + "/tests/regression/reference/small_fcc.json");
+  // Exact: the specimen is generated from the seed, and the step count follows from dt and the stop rule.
+  for (const char* k : {"specimen.particles", "specimen.bonds"}) EXPECT_EQ(at(s, k), at(ref, k)) << k;
+  // The run is deterministic on one machine and compiler (bitwise across threads, tested below), but a
+  // different compiler or libm may change the last bits, which a breaking specimen amplifies after the
+  // first breaks. Pre-peak elastic measures move little (0.5 %); the peak and counts, which depend on
+  // the sequence of breaks, are allowed 3 %; the step count follows the stop criterion (2 %).
+  const struct { const char* key; double rel; } checks[] = {
+      {"results.youngs_modulus_Pa", 0.005}, {"results.ucs_Pa", 0.03},       {"results.peak_strain", 0.03},
+      {"results.breaks_total", 0.03},       {"results.breaks_tensile", 0.03}, {"results.breaks_shear", 0.10},
+      {"performance.steps", 0.02}};
+  for (const auto& c : checks) {
+    const double got = at(s, c.key), want = at(ref, c.key);
+    EXPECT_NEAR(got / want, 1.0, c.rel) << c.key << ": got " << got << ", reference " << want;
+  }
+  // Energy is conserved: the closure error of the balance stays small through failure.
+  EXPECT_LT(std::abs(s["energy"]["closure_error"].get<double>()), 0.01);
+  EXPECT_TRUE(s["run"]["completed"].get<bool>());
+  // Every AE event is a broken bond: counts agree between summary, HDF5 events and the series.
+  rockdem::Hdf5File f((out / "run.h5").string(), rockdem::Hdf5File::Mode::ReadOnly);
+  EXPECT_EQ(f.rows("/events"), static_cast<std::size_t>(at(s, "results.breaks_total")));
+  const auto ae = f.read_column("/series", "ae_count");
+  ASSERT_FALSE(ae.empty());
+  EXPECT_EQ(ae.back(), at(s, "results.breaks_total"));
+  // h5py (what users read the file with) opens it and sees the tables and snapshots.
+  const std::string py = "/usr/bin/python3 -c \"import h5py,sys; f=h5py.File(sys.argv[1],'r'); "
+                         "assert f['series'].shape[0] > 10; assert 'strain' in f['series'].dtype.names; "
+                         "assert f['snapshots/position'].shape[2] == 3; assert f['events'].shape[0] > 0\" '" +
+                         (out / "run.h5").string() + "'";
+  EXPECT_EQ(std::system(py.c_str()), 0) << py;
+  EXPECT_TRUE(fs::exists(out / "run.xdmf"));
+}
+
+TEST(RegressionSmallFcc, OneAndTwoThreadsGiveBitwiseIdenticalResults) {
+  // Up to strain 4.5e-3: through the first breaks and the failure of the block.
+  const std::string limit = "--set loading.strain_limit=0.0045";
+  const fs::path a = run("threads1", "--threads 1 " + limit), b = run("threads2", "--threads 2 " + limit);
+  rockdem::Hdf5File fa((a / "run.h5").string(), rockdem::Hdf5File::Mode::ReadOnly);
+  rockdem::Hdf5File fb((b / "run.h5").string(), rockdem::Hdf5File::Mode::ReadOnly);
+  for (const char* table : {"/series", "/events"}) {
+    ASSERT_EQ(fa.rows(table), fb.rows(table)) << table;
+    for (const auto& col : fa.columns(table)) {
+      const auto x = fa.read_column(table, col.name), y = fb.read_column(table, col.name);
+      ASSERT_EQ(x.size(), y.size());
+      for (std::size_t i = 0; i < x.size(); ++i)
+        ASSERT_EQ(std::memcmp(&x[i], &y[i], sizeof(double)), 0) << table << "." << col.name << " row " << i;
+    }
+  }
+  EXPECT_GT(fa.rows("/events"), 0u);
+}
