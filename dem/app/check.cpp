@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -28,7 +30,11 @@ void add_check_command(CLI::App& app) {
     try {
       const Scene s = load_scene(opt->scene, opt->overrides);
       fmt::print("{}: valid ({} keys given, the rest defaults)\n", s.path, s.given_keys.size());
-      fmt::print("{}", format_estimate(estimate_scene(s)));
+      const SceneEstimate e = estimate_scene(s);
+      fmt::print("{}", format_estimate(e));
+      const double machine = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+      fmt::print("  {:<28} {:.1f} GiB{}\n", "machine memory", machine / (1024.0 * 1024.0 * 1024.0),
+                 e.memory_bytes > 0.5 * machine ? "  -- the estimate exceeds half of it" : "");
       fmt::print("  run time: measured by the engine (rockdem bench gives particle-steps per second)\n");
       if (opt->resolved) fmt::print("\n{}", s.resolved_toml());
     } catch (const SceneError& e) {

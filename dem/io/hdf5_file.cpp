@@ -343,6 +343,17 @@ void Hdf5File::start_swmr_write() {
   if (H5Fstart_swmr_write(file_) < 0) fail(path_, "cannot start SWMR writing (the file must be created swmr_capable)");
 }
 
+void Hdf5File::clear_status_flags(const std::string& path) {
+  QuietErrors quiet;
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  // "clear_status_flags" is the file-access property h5clear sets (HDF5 1.10 tools/src/h5clear).
+  hbool_t clear = 1;
+  if (H5Pset(fapl.id, "clear_status_flags", &clear) < 0) fail(path, "this HDF5 cannot clear status flags");
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.id);
+  if (f < 0) fail(path, "cannot be opened to clear its status flags");
+  H5Fclose(f);
+}
+
 void Hdf5File::create_array(const std::string& name, ColumnType type, const std::vector<std::size_t>& row_shape,
                             std::size_t chunk_rows) {
   QuietErrors quiet;

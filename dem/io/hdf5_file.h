@@ -74,6 +74,9 @@ class Hdf5File {
   // appended to, and HDF5 orders its writes so that the file on disk is consistent at every moment: a
   // writer killed at any point leaves a file readable with everything up to its last flush.
   void start_swmr_write();
+  // Clears the "open for writing" status flags that a killed SWMR writer leaves (what `h5clear -s`
+  // does), so that ordinary readers (ParaView, h5py without swmr=True) open the file again.
+  static void clear_status_flags(const std::string& path);
 
   // Text (scene files, provenance) as a scalar string dataset.
   void write_text(const std::string& name, const std::string& text);

@@ -7,9 +7,9 @@
 // (single writer, multiple readers), in which HDF5 orders its writes so that the file on disk is
 // consistent at every moment. Series rows and events are buffered and written by flush(); a snapshot is
 // written, flushed, and only then counted in /snapshots/index. After kill -9 the file opens (Hdf5File
-// ReadOnly; h5py.File(path, "r", swmr=True); or clear the flags with h5clear -s) and holds everything up
-// to the last flush. Readers can also follow a running file. tests/unit/test_io_run_writer.cpp kills
-// writers at many points of their cycle.
+// ReadOnly; h5py.File(path, "r", swmr=True)) and holds everything up to the last flush;
+// Hdf5File::clear_status_flags(path) makes it an ordinary file again. Readers can also follow a running
+// file. tests/unit/test_io_run_writer.cpp kills writers at many points of their cycle.
 //
 // Layout:  /scene/text, /scene/resolved      the scene file as read, and with defaults filled in
 //          /specimen/...                     io/specimen_file.h (bonds in the order of bond_state)

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "io/scene_estimate.h"
+#include "io/specimen_file.h"
 #include "io/schema.h"
 
 namespace rockdem {
@@ -322,6 +323,11 @@ void check_specimen_file(const Checker& c, const std::string& file) {
   static const char kHdf5Signature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
   if (!in || !std::equal(sig, sig + 8, kHdf5Signature))
     c.fail("specimen.file", given, "an HDF5 specimen file", "the file does not start with the HDF5 signature");
+  try {
+    (void)read_specimen_file(file);
+  } catch (const Hdf5Error& e) {
+    c.fail("specimen.file", given, "a specimen file with /specimen/{id, position, radius, bonds, bond_strength}", e.what());
+  }
 }
 
 void check_scene(const Scene& s, const Reader& r) {

@@ -252,8 +252,15 @@ TEST(IoRunWriter, KilledWithUnflushedRowsKeepsEverythingUpToTheLastFlush) {
   kill_and_reap(pid);
   EXPECT_EQ(got, "fffu");
   check_killed_file(path, 3);
-  Hdf5File f(path, Hdf5File::Mode::ReadOnly);
-  EXPECT_EQ(f.rows("/series"), 3u * kBatch);  // exactly the flushed batches
+  {
+    Hdf5File f(path, Hdf5File::Mode::ReadOnly);
+    EXPECT_EQ(f.rows("/series"), 3u * kBatch);  // exactly the flushed batches
+  }
+  // The killed writer's status flags keep ordinary (non-SWMR) opening out until they are cleared.
+  EXPECT_THROW(Hdf5File(path, Hdf5File::Mode::ReadWrite), Hdf5Error);
+  Hdf5File::clear_status_flags(path);
+  Hdf5File g(path, Hdf5File::Mode::ReadWrite);
+  EXPECT_EQ(g.rows("/series"), 3u * kBatch);
 }
 
 TEST(IoRunWriter, KilledWhileWritingStaysReadable) {

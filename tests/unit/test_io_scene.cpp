@@ -2,6 +2,7 @@
 // round-trips, overrides are parsed with the same schema, the schema is self-consistent, and
 // docs/scene-reference.md is the generated text.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -12,6 +13,8 @@
 #include "io/scene.h"
 #include "io/scene_estimate.h"
 #include "io/schema.h"
+#include "io/specimen_file.h"
+#include "specimen/specimen.h"
 
 namespace fs = std::filesystem;
 using namespace rockdem;
@@ -201,4 +204,20 @@ TEST(IoEstimate, SimpleCubicCountAndCriticalStepMatchClosedForms) {
   EXPECT_DOUBLE_EQ(e.dt, 0.5 * e.critical_dt);
   EXPECT_DOUBLE_EQ(e.simulated_time, 0.02 * 0.1 / 0.03);
   EXPECT_FALSE(format_estimate(e).empty());
+}
+
+TEST(IoScene, SpecimenFileIsReadInsteadOfGenesis) {
+  const fs::path file = fs::temp_directory_path() / ("rockdem_scene_specimen_" + std::to_string(::getpid()) + ".h5");
+  Specimen sp;
+  sp.id = {0, 1};
+  sp.position = {Vec3(0.01, 0.01, 0.01), Vec3(0.017, 0.01, 0.01)};
+  sp.radius = {0.0035, 0.0035};
+  sp.bonds = {{0, 1, 5e7, 1.25e8}};
+  write_specimen_file(file.string(), sp);
+  const Scene s = parse_scene(std::string(kMinimal), "m.toml", {"specimen.file=" + file.string()});
+  EXPECT_EQ(s.specimen.file, file.string());
+  // Genesis keys have no effect with a specimen file: giving one is a contradiction.
+  EXPECT_THROW(parse_scene(kMinimal, "m.toml", {"specimen.file=" + file.string(), "specimen.packing=fcc"}), SceneError);
+  EXPECT_EQ(s.resolved_toml().find("packing"), std::string::npos);
+  fs::remove(file);
 }
