@@ -13,7 +13,8 @@ namespace {
 std::string slab(const std::string& h5, const std::string& dataset, std::size_t k, std::size_t K, std::size_t n,
                  int components, const char* number_type, int precision) {
   const bool vec = components > 1;
-  const std::string result = vec ? fmt::format("{} {}", n, components) : fmt::format("{}", n);
+  // As in the XDMF specification's HyperSlab example, the item's Dimensions are the slab's count.
+  const std::string result = vec ? fmt::format("1 {} {}", n, components) : fmt::format("1 {}", n);
   const std::string source = vec ? fmt::format("{} {} {}", K, n, components) : fmt::format("{} {}", K, n);
   const std::string spec = vec ? fmt::format("{} 0 0  1 1 1  1 {} {}", k, n, components) : fmt::format("{} 0  1 1  1 {}", k, n);
   return fmt::format(

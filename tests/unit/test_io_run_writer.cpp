@@ -338,7 +338,7 @@ for k, g in enumerate(grids):
         assert start[0] == k and count[0] == 1 and stride == [1] * r, (start, stride, count)
         assert list(count[1:]) == list(dims[1:]) and dims[1] == n
         result = tuple(int(x) for x in d.get('Dimensions').split())
-        assert result == dims[1:], (result, dims)
+        assert result == tuple(count), (result, count)
         slabs += 1
 assert slabs == 10, slabs
 print('ok')
