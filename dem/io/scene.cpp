@@ -42,7 +42,7 @@ std::string SceneError::format() const {
 
 double MaterialParams::resolved_damping_ratio() const {
   if (damping_ratio) return *damping_ratio;
-  const double e = restitution.value_or(0.015);
+  const double e = restitution.value_or(kDefaultRestitution);
   if (e >= 1.0) return 0.0;
   const double l = std::log(e);
   return -l / std::sqrt(M_PI * M_PI + l * l);  // VALIDATION_NOTES, "Time step and stability"

@@ -66,6 +66,10 @@ struct SpecimenParams {
   std::string file;             // a specimen HDF5 file to reuse (resolved path), empty: generate
 };
 
+// Seed 001 Table 1: restitution coefficient between particles, used when a scene gives neither
+// material.restitution nor material.damping_ratio.
+inline constexpr double kDefaultRestitution = 0.015;
+
 struct MaterialParams {
   double density = 0.0;         // kg/m^3
   double youngs_modulus = 0.0;  // Pa, particle modulus E; Kn = pi D E / 4 (seed 001)

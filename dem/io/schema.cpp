@@ -224,7 +224,7 @@ std::vector<KeySpec> build_schema() {
                          [](auto& s) -> auto& { return s.material.restitution; });
     e.get = [](const Scene& s) -> std::optional<SceneValue> {
       if (s.material.damping_ratio) return std::nullopt;
-      return s.material.restitution.value_or(0.015);
+      return s.material.restitution.value_or(kDefaultRestitution);
     };
     t.push_back(std::move(e));
   }

@@ -12,7 +12,12 @@ namespace {
 nlohmann::json::json_pointer pointer(const std::string& dotted) {
   if (dotted.empty()) throw std::invalid_argument("summary: empty key");
   std::string p = "/";
-  for (char c : dotted) p += c == '.' ? '/' : c;
+  for (char c : dotted) {
+    if (c == '.') p += '/';
+    else if (c == '~') p += "~0";  // JSON pointer escapes (RFC 6901)
+    else if (c == '/') p += "~1";
+    else p += c;
+  }
   return nlohmann::json::json_pointer(p);
 }
 

@@ -27,6 +27,8 @@ TEST(IoSummary, NestedKeysListsAndRoundTrip) {
   s.set("specimen.particles", 6660);
   s.set("results.ucs_Pa", 2.174e8);
   s.set("results.poisson_ratio_x", 0.22);
+  s.set("units.stress/strain", "Pa");  // '/' is escaped in the JSON pointer, not a level
+  EXPECT_EQ(s.json()["units"]["stress/strain"], "Pa");
   s.set("energy.closure_error", std::numeric_limits<double>::quiet_NaN());
   s.append("kaiser", {{"cycle", 1}, {"felicity_ratio", 0.98}});
   s.append("kaiser", {{"cycle", 2}, {"felicity_ratio", 1.01}});
