@@ -314,7 +314,7 @@ void check_output_directory(const Checker& c, const std::string& dir) {
 }
 
 void check_specimen_file(const Checker& c, const std::string& file) {
-  const std::string given = fmt::format("\"{}\"", file);
+  const std::string given = fmt::format("{} (looked for at {})", c.value("specimen.file"), file);
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) c.fail("specimen.file", given, "an existing specimen file (HDF5)", "no such file");
   std::ifstream in(file, std::ios::binary);
@@ -432,7 +432,7 @@ Scene parse_scene(const std::string& text, const std::string& path, const std::v
   walk(r, root, "");
   for (const auto& o : overrides) apply_override(r, o);
   if (!s.specimen.file.empty() && fs::path(s.specimen.file).is_relative())
-    s.specimen.file = (fs::path(path).parent_path() / s.specimen.file).lexically_normal().string();
+    s.specimen.file = fs::absolute(fs::path(path).parent_path() / s.specimen.file).lexically_normal().string();
   fill_derived(s);
   check_scene(s, r);
   return s;

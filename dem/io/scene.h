@@ -63,7 +63,7 @@ struct SpecimenParams {
   double size_max = 1.2;        // -, largest d/D (seed 001: 1.2 D)
   double target_porosity = 0.38;  // -, random_dense only (regular packings fix their own)
   std::uint64_t seed = 1;
-  std::string file;             // a specimen HDF5 file to reuse (resolved path), empty: generate
+  std::string file;             // a specimen HDF5 file to reuse (absolute path), empty: generate
 };
 
 // Seed 001 Table 1: restitution coefficient between particles, used when a scene gives neither
