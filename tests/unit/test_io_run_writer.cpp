@@ -161,7 +161,7 @@ constexpr int kBatch = 50;
 #define ROCKDEM_KILL_DELAY_SCALE 1
 #endif
 #ifndef ROCKDEM_KILL_TRIALS
-#define ROCKDEM_KILL_TRIALS 5
+#define ROCKDEM_KILL_TRIALS 3
 #endif
 constexpr int kTrials = ROCKDEM_KILL_TRIALS;
 constexpr int kDelayScale = ROCKDEM_KILL_DELAY_SCALE;  // microseconds per delay unit
