@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "io/scene_estimate.h"
+#include "io/specimen_file.h"
 #include "io/schema.h"
 
 namespace rockdem {
@@ -41,7 +42,7 @@ std::string SceneError::format() const {
 
 double MaterialParams::resolved_damping_ratio() const {
   if (damping_ratio) return *damping_ratio;
-  const double e = restitution.value_or(0.015);
+  const double e = restitution.value_or(kDefaultRestitution);
   if (e >= 1.0) return 0.0;
   const double l = std::log(e);
   return -l / std::sqrt(M_PI * M_PI + l * l);  // VALIDATION_NOTES, "Time step and stability"
@@ -313,7 +314,7 @@ void check_output_directory(const Checker& c, const std::string& dir) {
 }
 
 void check_specimen_file(const Checker& c, const std::string& file) {
-  const std::string given = fmt::format("\"{}\"", file);
+  const std::string given = fmt::format("{} (looked for at {})", c.value("specimen.file"), file);
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) c.fail("specimen.file", given, "an existing specimen file (HDF5)", "no such file");
   std::ifstream in(file, std::ios::binary);
@@ -322,6 +323,11 @@ void check_specimen_file(const Checker& c, const std::string& file) {
   static const char kHdf5Signature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
   if (!in || !std::equal(sig, sig + 8, kHdf5Signature))
     c.fail("specimen.file", given, "an HDF5 specimen file", "the file does not start with the HDF5 signature");
+  try {
+    (void)read_specimen_file(file);
+  } catch (const Hdf5Error& e) {
+    c.fail("specimen.file", given, "a specimen file with /specimen/{id, position, radius, bonds, bond_strength}", e.what());
+  }
 }
 
 void check_scene(const Scene& s, const Reader& r) {
@@ -426,7 +432,7 @@ Scene parse_scene(const std::string& text, const std::string& path, const std::v
   walk(r, root, "");
   for (const auto& o : overrides) apply_override(r, o);
   if (!s.specimen.file.empty() && fs::path(s.specimen.file).is_relative())
-    s.specimen.file = (fs::path(path).parent_path() / s.specimen.file).lexically_normal().string();
+    s.specimen.file = fs::absolute(fs::path(path).parent_path() / s.specimen.file).lexically_normal().string();
   fill_derived(s);
   check_scene(s, r);
   return s;

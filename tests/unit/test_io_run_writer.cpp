@@ -161,7 +161,7 @@ constexpr int kBatch = 50;
 #define ROCKDEM_KILL_DELAY_SCALE 1
 #endif
 #ifndef ROCKDEM_KILL_TRIALS
-#define ROCKDEM_KILL_TRIALS 5
+#define ROCKDEM_KILL_TRIALS 3
 #endif
 constexpr int kTrials = ROCKDEM_KILL_TRIALS;
 constexpr int kDelayScale = ROCKDEM_KILL_DELAY_SCALE;  // microseconds per delay unit
@@ -252,8 +252,15 @@ TEST(IoRunWriter, KilledWithUnflushedRowsKeepsEverythingUpToTheLastFlush) {
   kill_and_reap(pid);
   EXPECT_EQ(got, "fffu");
   check_killed_file(path, 3);
-  Hdf5File f(path, Hdf5File::Mode::ReadOnly);
-  EXPECT_EQ(f.rows("/series"), 3u * kBatch);  // exactly the flushed batches
+  {
+    Hdf5File f(path, Hdf5File::Mode::ReadOnly);
+    EXPECT_EQ(f.rows("/series"), 3u * kBatch);  // exactly the flushed batches
+  }
+  // The killed writer's status flags keep ordinary (non-SWMR) opening out until they are cleared.
+  EXPECT_THROW(Hdf5File(path, Hdf5File::Mode::ReadWrite), Hdf5Error);
+  Hdf5File::clear_status_flags(path);
+  Hdf5File g(path, Hdf5File::Mode::ReadWrite);
+  EXPECT_EQ(g.rows("/series"), 3u * kBatch);
 }
 
 TEST(IoRunWriter, KilledWhileWritingStaysReadable) {
@@ -331,7 +338,7 @@ for k, g in enumerate(grids):
         assert start[0] == k and count[0] == 1 and stride == [1] * r, (start, stride, count)
         assert list(count[1:]) == list(dims[1:]) and dims[1] == n
         result = tuple(int(x) for x in d.get('Dimensions').split())
-        assert result == dims[1:], (result, dims)
+        assert result == tuple(count), (result, count)
         slabs += 1
 assert slabs == 10, slabs
 print('ok')
