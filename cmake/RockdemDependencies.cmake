@@ -16,6 +16,7 @@ rockdem_require(fmt libfmt-dev CONFIG)
 rockdem_require(spdlog libspdlog-dev CONFIG)
 rockdem_require(CLI11 libcli11-dev CONFIG)
 rockdem_require(OpenMP "g++ (libgomp)")
+rockdem_require(nlohmann_json nlohmann-json3-dev CONFIG)
 
 # toml++ ships a pkg-config file on Debian 12 (and a CMake config on newer releases).
 find_package(tomlplusplus CONFIG QUIET)

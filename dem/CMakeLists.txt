@@ -12,7 +12,7 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/io/version.h.in ${CMAKE_CURRENT_BINAR
 add_library(rockdem_core STATIC ${ROCKDEM_CORE_SOURCES})
 target_include_directories(rockdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(rockdem_core PUBLIC Eigen3::Eigen GSL::gsl fmt::fmt spdlog::spdlog
-                                         tomlplusplus::tomlplusplus rockdem_hdf5 OpenMP::OpenMP_CXX)
+                                         tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json rockdem_hdf5 OpenMP::OpenMP_CXX)
 rockdem_target_defaults(rockdem_core)
 
 file(GLOB ROCKDEM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)

@@ -211,6 +211,10 @@ void walk(Reader& r, const toml::table& t, const std::string& prefix) {
   for (auto&& [key, node] : t) {
     const std::string dotted = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
     const SourceLocation at = r.loc(key.source().begin.line ? key.source() : node.source());
+    if (prefix.empty() && dotted == "fem" && node.is_table()) {
+      // [fem] belongs to rockfem (fem_reference/), which reads the same scene file; rockdem skips it whole.
+      continue;
+    }
     if (find_key(dotted)) {
       apply(r, dotted, node, r.loc(node.source()));
     } else if (is_section(dotted)) {

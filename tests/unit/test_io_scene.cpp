@@ -221,3 +221,11 @@ TEST(IoScene, SpecimenFileIsReadInsteadOfGenesis) {
   EXPECT_EQ(s.resolved_toml().find("packing"), std::string::npos);
   fs::remove(file);
 }
+
+TEST(IoScene, FemTableBelongsToRockfemAndIsSkipped) {
+  // One scene file serves both programs: rockdem skips [fem] whole, but a misspelt table is still an error.
+  const std::string base = read(scene_path("default.toml"));
+  const Scene s = parse_scene(base + "\n[fem]\nplaten = \"bonded\"\ndegree = 2\n", "with_fem.toml");
+  EXPECT_DOUBLE_EQ(s.specimen.length, 0.1);
+  EXPECT_THROW(parse_scene(base + "\n[femm]\nplaten = \"bonded\"\n", "typo.toml"), SceneError);
+}
