@@ -10,6 +10,7 @@
 #include <deal.II/base/mpi.h>
 #include <fmt/core.h>
 
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <string>
@@ -52,11 +53,7 @@ std::string points_path(const Options& options, const rockfem::FemScene& scene) 
   return p.is_absolute() ? p.string() : (std::filesystem::path(options.scene).parent_path() / p).string();
 }
 
-int run(const Options& options, MPI_Comm comm, bool root) {
-  const rockfem::FemScene scene = load(options);
-  const std::string points_file = points_path(options, scene);
-  rockfem::SolveOptions solve;
-  if (!points_file.empty()) solve.points = rockfem::read_points_file(points_file);
+int run(const rockfem::FemScene& scene, rockfem::SolveOptions solve, MPI_Comm comm, bool root) {
   solve.write_vtu = scene.write_vtu;
   const rockfem::PrismResults r = rockfem::solve_prism(scene, comm, solve);
   if (root) {
@@ -84,8 +81,7 @@ int run(const Options& options, MPI_Comm comm, bool root) {
   return 0;
 }
 
-int convergence(const Options& options, MPI_Comm comm, bool root) {
-  const rockfem::FemScene scene = load(options);
+int convergence(const rockfem::FemScene& scene, MPI_Comm comm, bool root) {
   const rockfem::ConvergenceStudy study = rockfem::run_convergence_study(scene, comm);
   if (root) {
     rockfem::write_text_file(scene.output_dir + "/convergence.json", rockfem::convergence_json(scene, study));
@@ -105,13 +101,16 @@ int convergence(const Options& options, MPI_Comm comm, bool root) {
   return 0;
 }
 
+// Before MPI_Init the rank is known only from the launcher's environment; print bad-input messages once.
+bool launcher_rank_is_zero() {
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"})
+    if (const char* value = std::getenv(name)) return std::string(value) == "0";
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  const MPI_Comm comm = MPI_COMM_WORLD;
-  const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
-
   CLI::App app{"rockfem: deal.II linear-elastic reference of the rock prism between two platens "
                "(runs under mpirun -np N)"};
   app.set_version_flag("--version", fmt::format("rockfem {} ({})", ROCKFEM_VERSION, ROCKFEM_GIT_REVISION));
@@ -143,19 +142,31 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  if (schema_cmd->parsed()) {
+    fmt::print("{}", rockfem::schema_text());
+    return 0;
+  }
 
+  // The input is read and checked before MPI starts, so that a bad scene costs no start-up and writes nothing.
+  rockfem::FemScene scene;
+  rockfem::SolveOptions solve;
   try {
-    if (schema_cmd->parsed()) {
-      if (root) fmt::print("{}", rockfem::schema_text());
-      return 0;
-    }
-    if (run_cmd->parsed()) return run(options, comm, root);
-    return convergence(options, comm, root);
+    scene = load(options);
+    const std::string points_file = run_cmd->parsed() ? points_path(options, scene) : std::string();
+    if (!points_file.empty()) solve.points = rockfem::read_points_file(points_file);
   } catch (const rockfem::SceneError& e) {
-    if (root) fmt::print(stderr, "rockfem: error: {}\n", e.what());
+    if (launcher_rank_is_zero()) fmt::print(stderr, "rockfem: error: {}\n", e.what());
     return 2;
+  }
+
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  const MPI_Comm comm = MPI_COMM_WORLD;
+  const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+  try {
+    return run_cmd->parsed() ? run(scene, solve, comm, root) : convergence(scene, comm, root);
   } catch (const std::exception& e) {
-    if (root) fmt::print(stderr, "rockfem: error: {}\n", e.what());
+    fmt::print(stderr, "rockfem: error on rank {}: {}\n", dealii::Utilities::MPI::this_mpi_process(comm), e.what());
+    MPI_Abort(comm, 1);
     return 1;
   }
 }

@@ -79,11 +79,12 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
-// Location "file:line" of a node (an override from --set names itself as the file).
+// Location "file:line" of a node. A value set on the command line (--set) has no line in the file
+// (toml++ does not keep the source of a copied node): "file (--set)".
 std::string where(const toml::node& node, const std::string& source) {
   const auto& src = node.source();
   const std::string file = src.path ? std::string(*src.path) : source;
-  if (src.begin.line == 0) return file;
+  if (src.begin.line == 0) return file + " (--set)";
   return fmt::format("{}:{}", file, src.begin.line);
 }
 
@@ -197,7 +198,11 @@ class TableReader {
       std::string best;
       std::size_t best_distance = std::numeric_limits<std::size_t>::max();
       for (std::size_t i = 0; i < n_known; ++i) {
-        const std::size_t d = edit_distance(name, known[i]);
+        // A misspelling (small edit distance) or a longer or shorter form of a key (platen_condition).
+        const std::string_view candidate = known[i];
+        const bool prefix = name.size() >= 4 && candidate.size() >= 4 &&
+                            (name.substr(0, candidate.size()) == candidate || candidate.substr(0, name.size()) == name);
+        const std::size_t d = prefix ? 1 : edit_distance(name, candidate);
         if (d < best_distance) {
           best_distance = d;
           best = known[i];
@@ -234,7 +239,7 @@ void apply_override(toml::table& root, const std::string& assignment) {
   const std::string value = assignment.substr(eq + 1);
   toml::table parsed;
   try {
-    parsed = toml::parse("value = " + value, std::string_view("--set " + assignment));
+    parsed = toml::parse("value = " + value);
   } catch (const toml::parse_error& e) {
     throw SceneError(fmt::format("--set {}: the value is not TOML ({})", assignment, e.description()));
   }
