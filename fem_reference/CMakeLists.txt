@@ -21,8 +21,11 @@ endif()
 # from the config variables. Include them as SYSTEM so that our -Werror applies to our code only.
 add_library(rockfem_dealii INTERFACE)
 target_include_directories(rockfem_dealii SYSTEM INTERFACE ${DEAL_II_INCLUDE_DIRS})
-target_link_libraries(rockfem_dealii INTERFACE ${DEAL_II_TARGET_RELEASE})
-target_compile_definitions(rockfem_dealii INTERFACE ${DEAL_II_USER_DEFINITIONS} ${DEAL_II_USER_DEFINITIONS_RELEASE})
+# The debug preset links deal.II's debug library (libdeal.ii.g, with its internal assertions on).
+target_link_libraries(rockfem_dealii INTERFACE
+  $<IF:$<CONFIG:Debug>,${DEAL_II_TARGET_DEBUG},${DEAL_II_TARGET_RELEASE}>)
+target_compile_definitions(rockfem_dealii INTERFACE ${DEAL_II_USER_DEFINITIONS}
+  $<IF:$<CONFIG:Debug>,${DEAL_II_USER_DEFINITIONS_DEBUG},${DEAL_II_USER_DEFINITIONS_RELEASE}>)
 
 # The small library: scene reading (toml++), the elasticity solver, the convergence study, the summary.
 add_library(rockfem_lib STATIC scene.cpp prism_elasticity.cpp convergence.cpp summary.cpp)
