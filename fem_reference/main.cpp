@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "convergence.h"
 #include "prism_elasticity.h"
 #include "scene.h"
@@ -101,6 +103,17 @@ int convergence(const rockfem::FemScene& scene, MPI_Comm comm, bool root) {
   return 0;
 }
 
+// The output folder must be creatable before any work is done: the nearest existing ancestor has to be a
+// writable folder (checked, not created, so that bad input writes nothing).
+void check_output_dir(const std::string& dir) {
+  std::filesystem::path p = std::filesystem::absolute(dir);
+  while (!std::filesystem::exists(p) && p.has_parent_path() && p != p.parent_path()) p = p.parent_path();
+  if (!std::filesystem::is_directory(p) || access(p.c_str(), W_OK) != 0)
+    throw rockfem::SceneError(fmt::format("key 'fem.output_dir': given \"{}\", expected a folder that can be created "
+                                          "and written ({} is not a writable folder)",
+                                          dir, p.string()));
+}
+
 // Before MPI_Init the rank is known only from the launcher's environment; print bad-input messages once.
 bool launcher_rank_is_zero() {
   for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"})
@@ -152,6 +165,7 @@ int main(int argc, char** argv) {
   rockfem::SolveOptions solve;
   try {
     scene = load(options);
+    check_output_dir(scene.output_dir);
     const std::string points_file = run_cmd->parsed() ? points_path(options, scene) : std::string();
     if (!points_file.empty()) solve.points = rockfem::read_points_file(points_file);
   } catch (const rockfem::SceneError& e) {

@@ -48,6 +48,8 @@ rockfem_cli_test(bad_points 2 "points.txt:2: given \"0.0 0.0\", expected three n
 rockfem_cli_test(bad_set 2 "prism_frictionless.toml \\(--set\\): key 'fem.grading': given 9"
                  run ${ROCKFEM_SCENES}/prism_frictionless.toml --set fem.grading=9 --out ${NO_OUT})
 rockfem_cli_test(missing_scene 2 "no_such.toml: cannot open the scene file" run no_such.toml --out ${NO_OUT})
+rockfem_cli_test(unwritable_output 2 "key 'fem.output_dir': given .*expected a folder that can be created"
+                 run ${ROCKFEM_SCENES}/prism_frictionless.toml --out ${ROCKFEM_TEST_SCENES}/points.txt/out)
 rockfem_cli_test(unknown_option 2 "--frobnicate" run ${ROCKFEM_SCENES}/prism_frictionless.toml --frobnicate)
 rockfem_cli_test(help 0 "fem.convergence_levels" --help)
 rockfem_cli_test(schema 0 "fem.youngs_modulus +Pa" schema)
