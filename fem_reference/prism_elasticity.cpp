@@ -9,8 +9,10 @@
 //   setup_system()      degrees of freedom, platen constraints, sparsity pattern;
 //   assemble_system()   K_ij = int eps(phi_i) : C : eps(phi_j), no body force;
 //   solve()             CG preconditioned by algebraic multigrid (Trilinos ML);
-//   postprocess()       platen force by the residual method and by traction integration, apparent
-//                       modulus, lateral strain, displacement at requested points;
+//   compute_reaction_forces(), compute_lateral_strain(), compare_with_exact_field(), evaluate_at_points():
+//                       platen force by the residual method and by traction integration, apparent
+//                       modulus, lateral strain, the deviation from the exact frictionless field,
+//                       displacement at requested points;
 //   output_results()    VTU files and a .pvtu record for ParaView.
 //
 // Platen conditions (../shared/VALIDATION_NOTES.md, "FEM reference with deal.II"):
