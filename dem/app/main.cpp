@@ -4,12 +4,14 @@
 
 #include <exception>
 
+#include "app/bench.h"
 #include "rockdem/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"rockdem: bonded-particle DEM for rock under uniaxial and cyclic compression"};
   app.set_version_flag("--version", fmt::format("rockdem {} ({})", rockdem::kVersion, rockdem::kGitRevision));
   app.require_subcommand(0, 1);
+  rockdem::app::add_bench_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -151,9 +151,10 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
   B.a.resize(nb); B.b.resize(nb); B.spec.resize(nb);
   B.radius.resize(nb); B.area.resize(nb); B.inertia.resize(nb); B.polar.resize(nb); B.kn.resize(nb); B.ks.resize(nb);
   B.sigma_c.resize(nb); B.tau_c.resize(nb);
+
   B.fn.assign(nb, 0.0); B.mn.assign(nb, 0.0);
   B.fs.assign(nb, Vec3::Zero()); B.ms.assign(nb, Vec3::Zero());
-  B.f.assign(nb, Vec3::Zero()); B.ta.assign(nb, Vec3::Zero()); B.tb.assign(nb, Vec3::Zero());
+  B.f.assign(nb, Vec3::Zero()); B.t.assign(2 * nb, Vec3::Zero());
   B.broken.assign(nb, kIntact);
   B.intact = nb;
   for (std::size_t k = 0; k < nb; ++k) {
@@ -211,7 +212,7 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
   }
   max_speed_ = ip.max_speed;
   compute_forces();  // velocities are zero: only elastic forces of initial overlaps
-  gather_kick(false);
+  gather_kick(false, false);
   e_initial_ = energy().stored();
 }
 
@@ -242,42 +243,54 @@ void Simulation::set_dt(double dt) {
 }
 
 // ---------------------------------------------------------------------------------------------------
-// Time loop: kick-drift, walls, neighbour list, forces, gather-kick.
+// Time loop. Velocity Verlet: kick-drift, walls, neighbour list, forces, gather-kick. Inside one call of
+// step(n) the post-force half-kick of a step is fused with the pre-force kick-drift of the next one (one
+// pass over the particles instead of two); the last step of the call ends at integer time.
 
 void Simulation::step(std::int64_t nsteps) {
+  if (nsteps <= 0) return;
+  dt_next_ = dt_;
+  kick_drift();
   for (std::int64_t s = 0; s < nsteps; ++s) {
-    kick_drift();
     move_walls();
     if (needs_rebuild()) rebuild();
     compute_forces();
-    gather_kick(true);
+    gather_kick(true, s + 1 < nsteps);
     time_ += dt_;
+    dt_ = dt_next_;
     ++step_;
   }
+}
+
+// One particle's kick (dt/2 a) and drift (dt v); returns the square of its drift since the last
+// neighbour rebuild (displacement plus radius growth; a square root only when the radius grew).
+inline double Simulation::kick_drift_one(std::size_t k, double hdt, double dt, bool rot) {
+  if (!p_.fixed[k]) {
+    Vec3 f = p_.f[k];
+    if (!fdamp_.empty()) f += fdamp_[k];
+    p_.v[k] += (hdt / p_.m[k]) * f;
+    if (rot) p_.w[k] += (hdt / p_.inertia[k]) * p_.t[k];
+  }
+  p_.x[k] += dt * p_.v[k];
+  const double dx2 = (p_.x[k] - p_.x_ref[k]).squaredNorm();
+  const double dr = p_.r[k] - p_.r_ref[k];
+  if (dr <= 0.0) return dx2;
+  const double drift = std::sqrt(dx2) + dr;
+  return drift * drift;
 }
 
 // v(n+1/2) = v(n) + dt/2 a(n); x(n+1) = x(n) + dt v(n+1/2); the same for the spins.
 void Simulation::kick_drift() {
   const double dt = dt_, hdt = 0.5 * dt_;
   const bool rot = params_.integration.rotation;
-  const bool damp = !fdamp_.empty();
-  const std::size_t n = p_.size();
-  parallel_chunks(n, psum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
+  parallel_chunks(p_.size(), psum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
     double moved = 0.0;
-    for (std::size_t k = b; k < e; ++k) {
-      if (!p_.fixed[k]) {
-        Vec3 f = p_.f[k];
-        if (damp) f += fdamp_[k];
-        p_.v[k] += (hdt / p_.m[k]) * f;
-        if (rot) p_.w[k] += (hdt / p_.inertia[k]) * p_.t[k];
-      }
-      p_.x[k] += dt * p_.v[k];
-      moved = std::max(moved, (p_.x[k] - p_.x_ref[k]).norm() + std::max(0.0, p_.r[k] - p_.r_ref[k]));
-    }
+    for (std::size_t k = b; k < e; ++k) moved = std::max(moved, kick_drift_one(k, hdt, dt, rot));
     psum_[c].moved = moved;
   });
   max_moved_ = 0.0;
   for (const auto& cs : psum_) max_moved_ = std::max(max_moved_, cs.moved);
+  max_moved_ = std::sqrt(max_moved_);
 }
 
 void Simulation::move_walls() {
@@ -316,8 +329,8 @@ void Simulation::rebuild() {
     c_.i[k] = i;
     c_.j[k] = j;
     c_.f[k].setZero();
-    c_.ti[k].setZero();
-    c_.tj[k].setZero();
+    c_.t[2 * k].setZero();
+    c_.t[2 * k + 1].setZero();
     while (o < no && (c_old_.i[o] < i || (c_old_.i[o] == i && c_old_.j[o] < j))) ++o;
     if (o < no && c_old_.i[o] == i && c_old_.j[o] == j) {
       c_.hist[k] = c_old_.hist[o];
@@ -361,7 +374,7 @@ void Simulation::rebuild() {
   ++rebuilds_;
   update_critical_dt();
   if (params_.integration.adapt_dt && std::isfinite(dt_crit_)) {
-    dt_ = params_.integration.safety * dt_crit_;
+    dt_next_ = params_.integration.safety * dt_crit_;  // from the next step on (this one has drifted)
   } else if (dt_ > 0.0 && dt_ > dt_crit_) {
     throw TimeStepError(fmt::format("at step {}: the contacts now present make the critical time step {:.6g} s, "
                                     "below the time step {:.6g} s; lower dt or use adapt_dt",
@@ -432,35 +445,44 @@ void Simulation::update_critical_dt() {
   dt_crit_ = dtc;
 }
 
+// All force kernels in one parallel region: the chunks of the contacts, wall contacts and bonds form
+// one list, scheduled dynamically (each chunk writes only its own outputs and partial sums).
 void Simulation::compute_forces() {
   const ContactStepInfo ci{dt_, params_.integration.rotation, params_.integration.track_energy};
-  parallel_chunks(c_.size(), csum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
-    ContactDissipation d;
-    contact_law_->pairs(p_, c_, b, e, ci, d);
-    csum_[c].dashpot = d.dashpot;
-    csum_[c].friction = d.friction;
-  });
-  if (!wc_.p.empty()) {
-    parallel_chunks(wc_.size(), wsum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
+  const BondStepInfo bi{dt_, params_.integration.rotation};
+  const std::size_t ncc = csum_.size();
+  const std::size_t nwc = wc_.p.empty() ? 0 : wsum_.size();
+  const std::size_t nbc = bonds_.intact > 0 ? bsum_.size() : 0;
+  const std::size_t nc = c_.size(), nw = wc_.size(), nb = bonds_.size();
+  const long total = static_cast<long>(ncc + nwc + nbc);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_) if (threads_ > 1 && total > 4)
+  for (long q = 0; q < total; ++q) {
+    std::size_t c = static_cast<std::size_t>(q);
+    if (c < ncc) {
       ContactDissipation d;
-      contact_law_->walls(p_, walls_, wc_, b, e, ci, d);
+      contact_law_->pairs(p_, c_, nc * c / ncc, nc * (c + 1) / ncc, ci, d);
+      csum_[c].dashpot = d.dashpot;
+      csum_[c].friction = d.friction;
+      continue;
+    }
+    c -= ncc;
+    if (c < nwc) {
+      ContactDissipation d;
+      contact_law_->walls(p_, walls_, wc_, nw * c / nwc, nw * (c + 1) / nwc, ci, d);
       wsum_[c].dashpot = d.dashpot;
       wsum_[c].friction = d.friction;
-    });
+      continue;
+    }
+    c -= nwc;
+    bsum_[c].failed = bond_law_->compute(p_, bonds_, nb * c / nbc, nb * (c + 1) / nbc, bi);
   }
-  if (bonds_.intact > 0) {
-    const BondStepInfo bi{dt_, params_.integration.rotation};
-    parallel_chunks(bonds_.size(), bsum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
-      bsum_[c].failed = bond_law_->compute(p_, bonds_, b, e, bi);
-    });
-    process_breaks();
-  }
+  if (nbc > 0) process_breaks();
   if (params_.integration.track_energy) {
     for (const auto& s : csum_) {
       e_dashpot_ += s.dashpot;
       e_friction_ += s.friction;
     }
-    for (std::size_t c = 0; c < wsum_.size() && !wc_.p.empty(); ++c) {
+    for (std::size_t c = 0; c < nwc; ++c) {
       e_dashpot_ += wsum_[c].dashpot;
       e_friction_ += wsum_[c].friction;
     }
@@ -505,9 +527,11 @@ void Simulation::process_breaks() {
 }
 
 // Sum per particle in a fixed order (contacts by partner, bonds by partner, walls by index), local
-// damping, then v(n+1) = v(n+1/2) + dt/2 a(n+1) (kick = false at construction: forces only).
-void Simulation::gather_kick(bool kick) {
+// damping, then v(n+1) = v(n+1/2) + dt/2 a(n+1) (kick = false at construction: forces only); with
+// drift_next, the next step's kick-drift follows in the same pass.
+void Simulation::gather_kick(bool kick, bool drift_next) {
   const double hdt = 0.5 * dt_;
+  const double dt_next = dt_next_, hdt_next = 0.5 * dt_next_;
   const bool rot = params_.integration.rotation;
   const double alpha = params_.integration.local_damping;
   const bool energy = params_.integration.track_energy;
@@ -515,31 +539,26 @@ void Simulation::gather_kick(bool kick) {
   const double bound = max_speed_ > 0.0 ? max_speed_ : 0.05 * rmin_ / dt_;
   const std::size_t n = p_.size();
   const bool has_bonds = !bonds_.f.empty();
+  const Vec3* __restrict cf = c_.f.data();
+  const Vec3* __restrict ct = c_.t.data();
+  const Vec3* __restrict bf = bonds_.f.data();
+  const Vec3* __restrict bt = bonds_.t.data();
   parallel_chunks(n, psum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
-    double local = 0.0;
+    double local = 0.0, moved = 0.0;
     std::int64_t bad = -1;
     for (std::size_t k = b; k < e; ++k) {
       Vec3 F = Vec3::Zero(), T = Vec3::Zero();
+      // Branch-free: entry en = 2 q + side; the second body gets -f (multiplying by -1 is exact).
       for (std::uint32_t s = ccsr_start_[k]; s < ccsr_start_[k + 1]; ++s) {
-        const std::uint32_t en = ccsr_[s], q = en >> 1;
-        if (en & 1u) {
-          F -= c_.f[q];
-          if (rot) T += c_.tj[q];
-        } else {
-          F += c_.f[q];
-          if (rot) T += c_.ti[q];
-        }
+        const std::uint32_t en = ccsr_[s];
+        F += (1.0 - 2.0 * static_cast<double>(en & 1u)) * cf[en >> 1];
+        if (rot) T += ct[en];
       }
       if (has_bonds) {
         for (std::uint32_t s = bcsr_start_[k]; s < bcsr_start_[k + 1]; ++s) {
-          const std::uint32_t en = bcsr_[s], q = en >> 1;
-          if (en & 1u) {
-            F -= bonds_.f[q];
-            if (rot) T += bonds_.tb[q];
-          } else {
-            F += bonds_.f[q];
-            if (rot) T += bonds_.ta[q];
-          }
+          const std::uint32_t en = bcsr_[s];
+          F += (1.0 - 2.0 * static_cast<double>(en & 1u)) * bf[en >> 1];
+          if (rot) T += bt[en];
         }
       }
       for (std::uint32_t s = wcsr_start_[k]; s < wcsr_start_[k + 1]; ++s) {
@@ -548,7 +567,10 @@ void Simulation::gather_kick(bool kick) {
       }
       p_.f[k] = F;
       p_.t[k] = T;
-      if (p_.fixed[k]) continue;
+      if (p_.fixed[k]) {
+        if (drift_next) moved = std::max(moved, kick_drift_one(k, hdt_next, dt_next, rot));
+        continue;
+      }
       Vec3 Ft = F;
       if (alpha > 0.0) {
         // PFC local damping: F_d,i = -alpha |F_i| sign(v_i), per component, with v = v(n+1/2).
@@ -566,10 +588,17 @@ void Simulation::gather_kick(bool kick) {
       if (rot) p_.w[k] += (hdt / p_.inertia[k]) * T;
       const double v2 = p_.v[k].squaredNorm() + (rot ? p_.w[k].squaredNorm() * p_.r[k] * p_.r[k] : 0.0);
       if (bad < 0 && !(v2 <= bound * bound)) bad = static_cast<std::int64_t>(k);
+      if (drift_next) moved = std::max(moved, kick_drift_one(k, hdt_next, dt_next, rot));
     }
     psum_[c].local = local;
     psum_[c].bad = bad;
+    psum_[c].moved = moved;
   });
+  if (drift_next) {
+    max_moved_ = 0.0;
+    for (const auto& cs : psum_) max_moved_ = std::max(max_moved_, cs.moved);
+    max_moved_ = std::sqrt(max_moved_);
+  }
   // Walls: force of the particles on each wall, summed in contact order; boundary work (trapezoid).
   for (auto& w : walls_) {
     w.force_prev = w.force;

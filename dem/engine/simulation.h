@@ -137,7 +137,8 @@ class Simulation {
   void build_contact_csr();
   void compute_forces();
   void process_breaks();
-  void gather_kick(bool kick);
+  void gather_kick(bool kick, bool drift_next);
+  double kick_drift_one(std::size_t k, double hdt, double dt, bool rot);
   void update_critical_dt();
   void check_dt(double dt) const;
   [[noreturn]] void blow_up(std::size_t k) const;
@@ -149,7 +150,7 @@ class Simulation {
   std::unique_ptr<BondLaw> bond_law_;
   int threads_ = 1;
   double skin_ = 0.0;
-  double dt_ = 0.0, dt_crit_ = 0.0, time_ = 0.0;
+  double dt_ = 0.0, dt_next_ = 0.0, dt_crit_ = 0.0, time_ = 0.0;
   std::int64_t step_ = 0, rebuilds_ = 0;
   bool rebuild_requested_ = true;
   double max_speed_ = 0.0;

@@ -31,11 +31,11 @@ struct PairContacts {
   std::vector<std::uint32_t> i, j;
   std::vector<Vec3> hist;          // shear history, law-defined (linear: shear displacement)
   std::vector<Vec3> f;             // force on i (j receives -f)
-  std::vector<Vec3> ti, tj;        // torques on i and j
+  std::vector<Vec3> t;             // torques: t[2k] on i, t[2k + 1] on j (indexed like the CSR entries)
   std::vector<std::uint8_t> touching;
   std::size_t size() const { return i.size(); }
   void resize(std::size_t n) {
-    i.resize(n); j.resize(n); hist.resize(n); f.resize(n); ti.resize(n); tj.resize(n); touching.resize(n);
+    i.resize(n); j.resize(n); hist.resize(n); f.resize(n); t.resize(2 * n); touching.resize(n);
   }
 };
 
@@ -58,7 +58,8 @@ struct BondStore {
   std::vector<double> sigma_c, tau_c;  // strengths, Pa
   std::vector<double> fn, mn;          // normal force (compression > 0) and twisting moment (on b)
   std::vector<Vec3> fs, ms;            // shear force and bending moment (on b)
-  std::vector<Vec3> f, ta, tb;         // outputs: force on a, torques on a and b
+  std::vector<Vec3> f;                 // output: force on a (b receives -f)
+  std::vector<Vec3> t;                 // output torques: t[2k] on a, t[2k + 1] on b
   std::vector<std::uint8_t> broken;
   std::size_t intact = 0;
   std::size_t size() const { return a.size(); }

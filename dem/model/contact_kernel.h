@@ -18,24 +18,34 @@
 
 namespace rockdem::kernel {
 
-// Rotate a tangential vector u with the contact frame: remove its component along the new normal n and
-// turn it about n by the angle phi (the mean spin of the two bodies about n times dt), keeping its length.
-// This is the first-order frame rotation of PFC's incremental shear update (Potyondy & Cundall 2004).
-inline void rotate_tangential(Vec3& u, const Vec3& n, double phi) {
-  const double len2 = u.squaredNorm();
-  if (len2 == 0.0) return;
-  Vec3 ut = u - u.dot(n) * n;
-  if (phi != 0.0) ut += phi * n.cross(ut);
-  const double l2 = ut.squaredNorm();
-  u = l2 > 0.0 ? Vec3(ut * std::sqrt(len2 / l2)) : Vec3(Vec3::Zero());
-}
+// The rotation of a contact's frame over one step, applied to its tangential vectors (shear history,
+// bond shear force and bending moment): the rotation that takes the previous normal to the current
+// normal n, n x (relative velocity of the centres) dt / distance (the step's exact chord, since the
+// centres moved by v(n+1/2) dt), combined with the spin phi about n (the mean spin of the two bodies
+// about n times dt), as one small rotation vector omega, applied to second order,
+// u' = u + omega x u + (omega x (omega x u)) / 2, so that the length of u is kept to O(|omega|^4) as in
+// PFC's rotation of the incremental shear quantities (Potyondy & Cundall 2004); a final projection
+// keeps u in the tangent plane against rounding. A step turns a contact by far less than 1e-3 rad.
+struct FrameRotation {
+  Vec3 omega, n;  // rotation vector of the step and the new normal
+  // dn_dt: n x (v_j - v_i) dt / distance (zero for a wall); spin: phi.
+  FrameRotation(const Vec3& dn_dt, const Vec3& n1, double spin) : omega(dn_dt + spin * n1), n(n1) {}
+  // The second-order term changes |u| by |omega|^2 / 2 relative: below 1e-14 when |omega| < 1e-7 rad
+  // (a typical step turns a contact by 1e-9 rad), so it is only evaluated for faster rotations.
+  void apply(Vec3& u) const {
+    const Vec3 ou = omega.cross(u);
+    u += ou;
+    if (omega.squaredNorm() > 1e-14) u += 0.5 * omega.cross(ou);
+    u -= u.dot(n) * n;
+  }
+};
 
 // Shear and normal response of one touching contact, given its kinematics. Returns the force on body j
 // (the second body; the wall for sphere-wall contacts is body i). vrel: velocity of j relative to i at
 // the contact point. phi: frame spin angle about n this step.
 template <class Law, bool Shear, bool Slip>
 inline Vec3 contact_force(const Law& law, const typename Law::Pair& pc, double delta, const Vec3& n,
-                          const Vec3& vrel, double phi, Vec3& hist, bool was_touching, double dt,
+                          const Vec3& vrel, const Vec3& turn, double phi, Vec3& hist, bool was_touching, double dt,
                           bool energy, ContactDissipation& diss) {
   const double vn = vrel.dot(n);
   const double fe = law.normal_force(pc, delta);
@@ -46,7 +56,7 @@ inline Vec3 contact_force(const Law& law, const typename Law::Pair& pc, double d
   if constexpr (Shear) {
     const Vec3 vt = vrel - vn * n;
     if (was_touching) {
-      rotate_tangential(hist, n, phi);
+      FrameRotation(turn, n, phi).apply(hist);
     } else {
       hist.setZero();
     }
@@ -94,8 +104,8 @@ void pair_loop(const Law& law, const ParticleStore& p, PairContacts& c, std::siz
       if (c.touching[k]) {
         c.touching[k] = 0;
         c.f[k].setZero();
-        c.ti[k].setZero();
-        c.tj[k].setZero();
+        c.t[2 * k].setZero();
+        c.t[2 * k + 1].setZero();
         c.hist[k].setZero();
       }
       continue;
@@ -103,25 +113,27 @@ void pair_loop(const Law& law, const ParticleStore& p, PairContacts& c, std::siz
     const double dist = std::sqrt(dist2);
     const Vec3 n = d / dist;
     const double delta = rsum - dist;
-    // Contact point in the middle of the overlap: arms from the two centres.
-    const Vec3 arm_i = (r[i] - 0.5 * delta) * n;
-    const Vec3 arm_j = arm_i - d;
-    Vec3 vrel = v[j] - v[i];
+    // Contact point in the middle of the overlap: arms li n from i and -lj n from j.
+    const double li = r[i] - 0.5 * delta, lj = dist - li;
+    const Vec3 vc = v[j] - v[i];
+    const Vec3 turn = n.cross(vc) * (dt / dist);
+    Vec3 vrel = vc;
     double phi = 0.0;
     if constexpr (Rot) {
-      vrel += w[j].cross(arm_j) - w[i].cross(arm_i);
+      vrel += n.cross(lj * w[j] + li * w[i]);  // w_j x (-lj n) - w_i x (li n)
       phi = 0.5 * (w[i] + w[j]).dot(n) * dt;
     }
     const double mstar = m[i] * m[j] / (m[i] + m[j]);
     // D = mean diameter of the pair (seed 001: Kn = pi D E / 4); R* = Ri Rj / (Ri + Rj).
     const auto pc = law.pair(rsum, r[i] * r[j] / rsum, mstar, delta, false);
-    const Vec3 fj = contact_force<Law, Shear, Slip>(law, pc, delta, n, vrel, phi, c.hist[k], c.touching[k] != 0,
-                                                    dt, info.energy, diss);
+    const Vec3 fj = contact_force<Law, Shear, Slip>(law, pc, delta, n, vrel, turn, phi, c.hist[k],
+                                                    c.touching[k] != 0, dt, info.energy, diss);
     c.touching[k] = 1;
     c.f[k] = -fj;
     if constexpr (Rot) {
-      c.ti[k] = arm_i.cross(-fj);
-      c.tj[k] = arm_j.cross(fj);
+      const Vec3 nxf = n.cross(fj);
+      c.t[2 * k] = -li * nxf;      // (li n) x (-fj)
+      c.t[2 * k + 1] = -lj * nxf;  // (-lj n) x fj
     }
   }
 }
@@ -155,8 +167,8 @@ void wall_loop(const Law& law, const ParticleStore& p, const std::vector<Wall>& 
     }
     // Ball-wall: D = the ball's diameter, R* = R, m* = m.
     const auto pc = law.pair(2.0 * p.r[i], p.r[i], p.m[i], delta, true);
-    const Vec3 fj = contact_force<Law, Shear, Slip>(law, pc, delta, n, vrel, phi, c.hist[k], c.touching[k] != 0,
-                                                    dt, info.energy, diss);
+    const Vec3 fj = contact_force<Law, Shear, Slip>(law, pc, delta, n, vrel, Vec3::Zero(), phi, c.hist[k],
+                                                    c.touching[k] != 0, dt, info.energy, diss);
     c.touching[k] = 1;
     c.f[k] = fj;
     if constexpr (Rot) c.t[k] = arm.cross(fj);

@@ -9,6 +9,8 @@
 namespace rockdem {
 namespace {
 
+using kernel::FrameRotation;
+
 class ParallelBond final : public BondLaw {
  public:
   explicit ParallelBond(const BondParams& p) : params_(p) {}
@@ -50,59 +52,92 @@ class ParallelBond final : public BondLaw {
   }
 
  private:
+  // The kernel reads the bond's radius, stiffness and strengths and the particles' kinematics, updates
+  // the bond's forces and moments and writes its outputs. Only R-bar and kn-bar are stored per bond
+  // (memory traffic dominates): A = pi R^2, I = pi R^4 / 4, J = pi R^4 / 2, ks-bar = kn-bar / kappa-bar.
   template <bool Rot>
   std::size_t loop(const ParticleStore& p, BondStore& b, std::size_t begin, std::size_t end, double dt) const {
+    const Vec3* __restrict x = p.x.data();
+    const Vec3* __restrict v = p.v.data();
+    const Vec3* __restrict w = p.w.data();
+    const double* __restrict r = p.r.data();
+    const std::uint32_t* __restrict ba = b.a.data();
+    const std::uint32_t* __restrict bb = b.b.data();
+    const double* __restrict radius = b.radius.data();
+    const double* __restrict knbar = b.kn.data();
+    const double* __restrict sigma_c = b.sigma_c.data();
+    const double* __restrict tau_c = b.tau_c.data();
+    std::uint8_t* __restrict broken = b.broken.data();
+    double* __restrict fn = b.fn.data();
+    double* __restrict mn = b.mn.data();
+    Vec3* __restrict fs = b.fs.data();
+    Vec3* __restrict ms = b.ms.data();
+    Vec3* __restrict fout = b.f.data();
+    Vec3* __restrict tout = b.t.data();
+    const double inv_kappa = 1.0 / params_.stiffness_ratio;
     std::size_t failed = 0;
     for (std::size_t k = begin; k < end; ++k) {
-      if (b.broken[k] != kIntact) continue;
-      const std::uint32_t ia = b.a[k], ib = b.b[k];
-      const Vec3 d = p.x[ib] - p.x[ia];
-      const double dist = d.norm();
-      const Vec3 n = d / dist;
-      // Bond centre in the middle of the gap between the two surfaces.
-      const Vec3 arm_a = (p.r[ia] + 0.5 * (dist - p.r[ia] - p.r[ib])) * n;
-      const Vec3 arm_b = arm_a - d;
-      Vec3 vrel = p.v[ib] - p.v[ia];
+      if (broken[k] != kIntact) continue;
+      const std::uint32_t ia = ba[k], ib = bb[k];
+      const Vec3 d = x[ib] - x[ia];
+      const double dist = std::sqrt(d.squaredNorm());
+      const double inv_dist = 1.0 / dist;
+      const Vec3 n = d * inv_dist;
+      // Bond centre in the middle of the gap between the two surfaces: arms la n from a, -lb n from b.
+      const double la = 0.5 * (r[ia] - r[ib] + dist), lb = dist - la;
+      const Vec3 vc = v[ib] - v[ia];
+      Vec3 vrel = vc;
       double phi = 0.0;
       if constexpr (Rot) {
-        vrel += p.w[ib].cross(arm_b) - p.w[ia].cross(arm_a);
-        phi = 0.5 * (p.w[ia] + p.w[ib]).dot(n) * dt;
+        vrel += n.cross(lb * w[ib] + la * w[ia]);  // w_b x (-lb n) - w_a x (la n)
+        phi = 0.5 * (w[ia] + w[ib]).dot(n) * dt;
       }
       const double vn = vrel.dot(n);
       const Vec3 vt = vrel - vn * n;
-      const double A = b.area[k];
-      // PC04 eq. 11-12: dFn = kn A dUn (dUn: overlap increment), dFs = -ks A dUs; the shear force is
-      // first rotated with the bond's frame.
-      b.fn[k] -= b.kn[k] * A * vn * dt;
-      kernel::rotate_tangential(b.fs[k], n, phi);
-      b.fs[k] -= b.ks[k] * A * dt * vt;
-      double sigma = -b.fn[k] / A;
-      double tau = b.fs[k].norm() / A;
+      const double R = radius[k], R2 = R * R;
+      const double A = M_PI * R2;
+      const double kna = knbar[k] * A, ksa = kna * inv_kappa;
+      // PC04 eq. 11-12: dFn = kn A dUn (dUn: overlap increment), dFs = -ks A dUs; the shear force (and
+      // the bending moment) are first rotated with the bond's frame.
+      const FrameRotation rot(n.cross(vc) * (dt * inv_dist), n, phi);
+      fn[k] -= kna * vn * dt;
+      rot.apply(fs[k]);
+      fs[k] -= (ksa * dt) * vt;
+      // Failure (seed 000 eq. 1, 2) without divisions or square roots, multiplying by A (and R):
+      //   sigma_max >= sigma_c  <=>  4 |Ms| / R >= sigma_c A + Fn  (R A / I = 4 / R),
+      //   tau_max >= tau_c      <=>  |Fs| R >= tau_c A R - 2 |Mn|  (R A / J = 2 / R).
+      const double S = sigma_c[k] * A + fn[k];
+      double T = tau_c[k] * A * R;
+      bool fails;
       if constexpr (Rot) {
-        // PC04 eq. 13: dMn = -ks J dtheta_n (twist), dMs = -kn I dtheta_s (bending); bending moment
-        // rotated with the frame like the shear force.
-        const Vec3 dth = (p.w[ib] - p.w[ia]) * dt;
+        // PC04 eq. 13: dMn = -ks J dtheta_n (twist), dMs = -kn I dtheta_s (bending).
+        const double I = 0.25 * A * R2;
+        const Vec3 dth = (w[ib] - w[ia]) * dt;
         const double dthn = dth.dot(n);
-        kernel::rotate_tangential(b.ms[k], n, phi);
-        b.mn[k] -= b.ks[k] * b.polar[k] * dthn;
-        b.ms[k] -= b.kn[k] * b.inertia[k] * (dth - dthn * n);
-        sigma += b.ms[k].norm() * b.radius[k] / b.inertia[k];   // seed 000 eq. 1
-        tau += std::abs(b.mn[k]) * b.radius[k] / b.polar[k];    // seed 000 eq. 2
+        rot.apply(ms[k]);
+        mn[k] -= (2.0 * I * knbar[k] * inv_kappa) * dthn;  // ks J = ks 2 I
+        ms[k] -= (knbar[k] * I) * (dth - dthn * n);
+        T -= 2.0 * std::abs(mn[k]);
+        fails = S <= 0.0 || 16.0 * ms[k].squaredNorm() >= S * S * R2;
+      } else {
+        fails = S <= 0.0;
       }
-      if (sigma >= b.sigma_c[k] || tau >= b.tau_c[k]) {
-        b.broken[k] = kNewlyBroken;
-        b.f[k].setZero();
-        b.ta[k].setZero();
-        b.tb[k].setZero();
+      fails = fails || T <= 0.0 || fs[k].squaredNorm() * R2 >= T * T;
+      if (fails) {
+        broken[k] = kNewlyBroken;
+        fout[k].setZero();
+        tout[2 * k].setZero();
+        tout[2 * k + 1].setZero();
         ++failed;
         continue;
       }
-      const Vec3 fb = b.fn[k] * n + b.fs[k];  // force on b
-      b.f[k] = -fb;
+      const Vec3 fb = fn[k] * n + fs[k];  // force on b
+      fout[k] = -fb;
       if constexpr (Rot) {
-        const Vec3 mb = b.mn[k] * n + b.ms[k];  // moment on b
-        b.ta[k] = arm_a.cross(-fb) - mb;
-        b.tb[k] = arm_b.cross(fb) + mb;
+        const Vec3 mb = mn[k] * n + ms[k];  // moment on b
+        const Vec3 nxf = n.cross(fs[k]);    // n x fb (the normal part has no lever)
+        tout[2 * k] = -la * nxf - mb;       // (la n) x (-fb) - mb
+        tout[2 * k + 1] = -lb * nxf + mb;   // (-lb n) x fb + mb
       }
     }
     return failed;

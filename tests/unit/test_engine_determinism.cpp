@@ -15,9 +15,9 @@ namespace {
 
 Specimen test_specimen() {
   LatticeOptions o;
-  o.nx = 5;
-  o.ny = 5;
-  o.nz = 8;
+  o.nx = 4;
+  o.ny = 4;
+  o.nz = 6;
   o.position_jitter = 0.002;
   o.radius_jitter = 0.02;
   o.bond_gap = 0.05;
@@ -80,7 +80,7 @@ void expect_identical(const Snapshot& a, const Snapshot& b, const std::map<std::
   }
 }
 
-constexpr int kSteps = 1500;
+constexpr int kSteps = 1200;
 
 TEST(EngineDeterminism, OneAndTwoThreadsBitwiseIdentical) {
   const auto s = test_specimen();

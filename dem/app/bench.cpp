@@ -1,0 +1,114 @@
+// `rockdem bench [--threads N] [--steps S] [--repeats R]`: steps the standard bonded specimen in its
+// elastic stage and prints one JSON object. Until the random dense packing of dem/specimen exists, the
+// specimen is a perturbed simple cubic lattice: 14 x 14 x 28 spheres of 7 mm nominal diameter in the
+// 100 x 100 x 200 mm prism, radii uniform in [0.98, 1] x 3.5 mm, centres jittered by up to 0.2 % of D,
+// bonded to neighbours with surface gap < 5 % of D (about 5.6 bonds per sphere), seed-001 parameters
+// (E = 150 GPa, rho = 2630, mu = 0.5, e = 0.015, strengths 50 / 125 MPa), platens moving at 0.03 m/s.
+// Each variant is timed `repeats` times and the median is reported, after a warm-up of 50 steps.
+#include "app/bench.h"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "engine/lattice.h"
+#include "engine/simulation.h"
+
+namespace rockdem::app {
+namespace {
+
+struct BenchResult {
+  std::string name;
+  double wall_s = 0.0;
+  double rate = 0.0;
+  std::size_t bonds = 0;
+};
+
+Specimen bench_specimen(bool bonded, int side) {
+  LatticeOptions o;
+  o.nx = side;
+  o.ny = side;
+  o.nz = 2 * side;
+  o.origin = Vec3(3.5e-3, 3.5e-3, 3.5e-3);
+  o.position_jitter = 0.002;
+  o.radius_jitter = 0.02;
+  o.bond_gap = bonded ? 0.05 : -1.0;
+  o.seed = 2024;
+  return make_lattice(o);
+}
+
+BenchResult run_variant(const std::string& name, const Specimen& s, const SimulationParams& p, long steps,
+                        int repeats) {
+  std::vector<double> times;
+  std::size_t bonds = 0;
+  for (int r = 0; r < repeats; ++r) {
+    Simulation sim(s, p);
+    sim.add_wall(s.box.lo, Vec3::UnitZ());
+    const auto top = sim.add_wall(s.box.hi, -Vec3::UnitZ());
+    sim.set_wall_velocity(top, Vec3(0, 0, -0.03));
+    sim.step(50);  // warm-up: buffers reach their size
+    const auto t0 = std::chrono::steady_clock::now();
+    sim.step(steps);
+    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    bonds = sim.intact_bonds();
+  }
+  std::sort(times.begin(), times.end());
+  const double median = times[times.size() / 2];
+  return {name, median, static_cast<double>(s.size()) * static_cast<double>(steps) / median, bonds};
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("bench", "benchmark the DEM engine on the standard bonded specimen (JSON out)");
+  auto threads = std::make_shared<int>(0);
+  auto steps = std::make_shared<long>(1000);
+  auto repeats = std::make_shared<int>(3);
+  auto variants = std::make_shared<bool>(true);
+  auto side = std::make_shared<int>(14);
+  cmd->add_option("--side", *side, "spheres along the prism's width (height: twice as many); 14 = the standard")
+      ->check(CLI::Range(2, 200));
+  cmd->add_option("--threads", *threads, "OpenMP threads (0: OpenMP default)")->check(CLI::Range(0, 1024));
+  cmd->add_option("--steps", *steps, "time steps per timed run")->check(CLI::Range(1L, 100000000L));
+  cmd->add_option("--repeats", *repeats, "timed runs per variant (the median is reported)")->check(CLI::Range(1, 100));
+  cmd->add_option("--variants", *variants, "also time the pay-for-what-you-use variants");
+  cmd->callback([=]() {
+    const int nt = *threads > 0 ? *threads : omp_get_max_threads();
+    SimulationParams p;
+    p.integration.threads = nt;
+    const Specimen bonded = bench_specimen(true, *side);
+    const auto full = run_variant("full", bonded, p, *steps, *repeats);
+    std::vector<BenchResult> others;
+    if (*variants) {
+      SimulationParams q = p;
+      q.integration.track_energy = false;
+      others.push_back(run_variant("no_energy_tracking", bonded, q, *steps, *repeats));
+      q = p;
+      q.integration.rotation = false;
+      others.push_back(run_variant("no_rotation", bonded, q, *steps, *repeats));
+      q = p;
+      q.contact.friction = 0.0;
+      others.push_back(run_variant("frictionless", bonded, q, *steps, *repeats));
+      others.push_back(run_variant("no_bonds", bench_specimen(false, *side), p, *steps, *repeats));
+    }
+    Simulation probe(bonded, p);
+    std::string vjson;
+    for (const auto& r : others)
+      vjson += fmt::format(",\n    \"{}\": {{\"wall_s\": {:.6g}, \"particle_steps_per_s\": {:.6g}, \"speedup\": {:.4g}}}",
+                           r.name, r.wall_s, r.rate, r.rate / full.rate);
+    fmt::print(
+        "{{\n  \"specimen\": \"perturbed simple cubic {}x{}x{}, D = 7 mm, bonded to neighbours (stand-in for the "
+        "random dense packing)\",\n  \"particles\": {},\n  \"bonds\": {},\n  \"bonds_per_particle\": {:.4g},\n"
+        "  \"steps\": {},\n  \"repeats\": {},\n  \"threads\": {},\n  \"dt_s\": {:.6g},\n  \"critical_dt_s\": {:.6g},\n"
+        "  \"wall_s\": {:.6g},\n  \"particle_steps_per_s\": {:.6g},\n  \"variants\": {{\n    \"full\": {{\"wall_s\": "
+        "{:.6g}, \"particle_steps_per_s\": {:.6g}, \"speedup\": 1}}{}\n  }}\n}}\n",
+        *side, *side, 2 * *side, bonded.size(), bonded.bonds.size(), 2.0 * static_cast<double>(bonded.bonds.size()) / static_cast<double>(bonded.size()),
+        *steps, *repeats, nt, probe.dt(), probe.critical_dt(), full.wall_s, full.rate, full.wall_s, full.rate, vjson);
+  });
+}
+
+}  // namespace rockdem::app
