@@ -38,6 +38,9 @@ void CellList::pairs(const std::vector<Vec3>& x, const std::vector<double>& r, d
     return std::clamp(static_cast<long>((p[d] - lo[d]) / h), 0L, nc[d] - 1);
   };
   cell_of_.resize(n);
+  // at most 2 n + 64 cells (above): reserve that once
+  reserve_headroom(cell_start_, 2 * n + 66);
+  reserve_headroom(fill_, 2 * n + 66);
   cell_start_.assign(ncell + 1, 0);
   for (std::size_t k = 0; k < n; ++k) {
     const long c = (coord(x[k], 2) * nc[1] + coord(x[k], 1)) * nc[0] + coord(x[k], 0);
@@ -53,6 +56,7 @@ void CellList::pairs(const std::vector<Vec3>& x, const std::vector<double>& r, d
   parallel_chunks(n, chunks, threads, [&](std::size_t c, std::size_t b, std::size_t e) {
     auto& out = chunk_pairs_[c];
     out.clear();
+    reserve_headroom(out, 8 * (e - b));  // typically 3 to 6 candidates per particle
     for (std::size_t i = b; i < e; ++i) {
       const std::size_t first = out.size();
       const long cx = coord(x[i], 0), cy = coord(x[i], 1), cz = coord(x[i], 2);
@@ -72,8 +76,8 @@ void CellList::pairs(const std::vector<Vec3>& x, const std::vector<double>& r, d
   });
   std::size_t total = 0;
   for (std::size_t c = 0; c < chunks; ++c) total += chunk_pairs_[c].size();
-  out_i.reserve(total);
-  out_j.reserve(total);
+  reserve_headroom(out_i, total);
+  reserve_headroom(out_j, total);
   for (std::size_t c = 0; c < chunks; ++c)
     for (const auto& pr : chunk_pairs_[c]) {
       out_i.push_back(pr.first);

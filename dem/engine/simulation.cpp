@@ -180,6 +180,9 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
     bcsr_[fill_[B.b[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
   }
   bsum_.resize(chunk_count(nb));
+  events_.reserve(nb);  // every bond breaks at most once: no allocation in the time loop
+  csum_.reserve(512);  // the most chunks a range is cut into (parallel.h)
+  wsum_.reserve(512);
   psum_.resize(chunk_count(n));
   if (ip.local_damping > 0.0) fdamp_.assign(n, Vec3::Zero());
 
@@ -342,6 +345,7 @@ void Simulation::rebuild() {
   }
   // Sphere-wall candidates, sorted by (particle, wall).
   std::swap(wc_, wc_old_);
+  wc_.reserve(wc_old_.size() + 16);
   wc_.p.clear(); wc_.wall.clear(); wc_.hist.clear(); wc_.f.clear(); wc_.t.clear(); wc_.touching.clear();
   wcsr_start_.assign(n + 1, 0);
   o = 0;
@@ -364,7 +368,7 @@ void Simulation::rebuild() {
   build_contact_csr();
   csum_.resize(chunk_count(c_.size()));
   wsum_.resize(chunk_count(wc_.size(), 64));
-  p_.x_ref = p_.x;
+  p_.x_ref = p_.x;  // same size: no allocation
   p_.r_ref = p_.r;
   rmin_ = std::numeric_limits<double>::infinity();
   for (double r : p_.r) rmin_ = std::min(rmin_, r);
@@ -392,6 +396,7 @@ void Simulation::build_contact_csr() {
     ++ccsr_start_[c_.j[k] + 1];
   }
   for (std::size_t k = 0; k < n; ++k) ccsr_start_[k + 1] += ccsr_start_[k];
+  reserve_headroom(ccsr_, 2 * nc);
   ccsr_.resize(2 * nc);
   fill_.assign(ccsr_start_.begin(), ccsr_start_.end() - 1);
   for (std::size_t k = 0; k < nc; ++k) {

@@ -14,6 +14,13 @@ namespace rockdem {
 
 using Vec3 = Eigen::Vector3d;
 
+// Grow a buffer's capacity with 50 % headroom, so that lists rebuilt inside the time loop stop
+// allocating once they have reached their working size.
+template <class V>
+void reserve_headroom(V& v, std::size_t n) {
+  if (v.capacity() < n) v.reserve(n + n / 2 + 64);
+}
+
 struct ParticleStore {
   std::vector<std::uint32_t> id;   // stable id (Specimen::id)
   std::vector<Vec3> x, v, w;       // position, velocity, angular velocity
@@ -34,7 +41,12 @@ struct PairContacts {
   std::vector<Vec3> t;             // torques: t[2k] on i, t[2k + 1] on j (indexed like the CSR entries)
   std::vector<std::uint8_t> touching;
   std::size_t size() const { return i.size(); }
+  void reserve(std::size_t n) {
+    reserve_headroom(i, n); reserve_headroom(j, n); reserve_headroom(hist, n); reserve_headroom(f, n);
+    reserve_headroom(t, 2 * n); reserve_headroom(touching, n);
+  }
   void resize(std::size_t n) {
+    reserve(n);
     i.resize(n); j.resize(n); hist.resize(n); f.resize(n); t.resize(2 * n); touching.resize(n);
   }
 };
@@ -45,7 +57,12 @@ struct WallContacts {
   std::vector<Vec3> hist, f, t;    // shear history; force and torque on the particle
   std::vector<std::uint8_t> touching;
   std::size_t size() const { return p.size(); }
+  void reserve(std::size_t n) {
+    reserve_headroom(p, n); reserve_headroom(wall, n); reserve_headroom(hist, n); reserve_headroom(f, n);
+    reserve_headroom(t, n); reserve_headroom(touching, n);
+  }
   void resize(std::size_t n) {
+    reserve(n);
     p.resize(n); wall.resize(n); hist.resize(n); f.resize(n); t.resize(n); touching.resize(n);
   }
 };
