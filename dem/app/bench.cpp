@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -103,11 +104,11 @@ void add_bench_command(CLI::App& app) {
     fmt::print(
         "{{\n  \"specimen\": \"perturbed simple cubic {}x{}x{}, D = 7 mm, bonded to neighbours (stand-in for the "
         "random dense packing)\",\n  \"particles\": {},\n  \"bonds\": {},\n  \"bonds_per_particle\": {:.4g},\n"
-        "  \"steps\": {},\n  \"repeats\": {},\n  \"threads\": {},\n  \"dt_s\": {:.6g},\n  \"critical_dt_s\": {:.6g},\n"
+        "  \"steps\": {},\n  \"repeats\": {},\n  \"threads\": {},\n  \"omp_wait_policy\": \"{}\",\n  \"dt_s\": {:.6g},\n  \"critical_dt_s\": {:.6g},\n"
         "  \"wall_s\": {:.6g},\n  \"particle_steps_per_s\": {:.6g},\n  \"variants\": {{\n    \"full\": {{\"wall_s\": "
         "{:.6g}, \"particle_steps_per_s\": {:.6g}, \"speedup\": 1}}{}\n  }}\n}}\n",
         *side, *side, 2 * *side, bonded.size(), bonded.bonds.size(), 2.0 * static_cast<double>(bonded.bonds.size()) / static_cast<double>(bonded.size()),
-        *steps, *repeats, nt, probe.dt(), probe.critical_dt(), full.wall_s, full.rate, full.wall_s, full.rate, vjson);
+        *steps, *repeats, nt, std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "default", probe.dt(), probe.critical_dt(), full.wall_s, full.rate, full.wall_s, full.rate, vjson);
   });
 }
 

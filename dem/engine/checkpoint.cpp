@@ -81,12 +81,12 @@ void Simulation::transfer(IO& io) {
   io.vec(p.x); io.vec(p.v); io.vec(p.w); io.vec(p.f); io.vec(p.t);
   io.vec(p.r); io.vec(p.m); io.vec(p.inertia); io.vec(p.fixed); io.vec(p.broken); io.vec(p.x_ref); io.vec(p.r_ref);
   auto& c = c_;
-  io.vec(c.i); io.vec(c.j); io.vec(c.hist); io.vec(c.f); io.vec(c.t); io.vec(c.touching);
+  io.vec(c.i); io.vec(c.j); io.vec(c.hist); io.vec(c.ft); io.vec(c.touching);
   auto& wc = wc_;
   io.vec(wc.p); io.vec(wc.wall); io.vec(wc.hist); io.vec(wc.f); io.vec(wc.t); io.vec(wc.touching);
   auto& b = bonds_;
   io.vec(b.radius); io.vec(b.area); io.vec(b.inertia); io.vec(b.polar); io.vec(b.kn); io.vec(b.ks);
-  io.vec(b.fn); io.vec(b.mn); io.vec(b.fs); io.vec(b.ms); io.vec(b.f); io.vec(b.t); io.vec(b.broken);
+  io.vec(b.fn); io.vec(b.mn); io.vec(b.fs); io.vec(b.ms); io.vec(b.ft); io.vec(b.broken);
   io.value(b.intact);
   io.vec(walls_);
   io.vec(events_);

@@ -154,7 +154,7 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
 
   B.fn.assign(nb, 0.0); B.mn.assign(nb, 0.0);
   B.fs.assign(nb, Vec3::Zero()); B.ms.assign(nb, Vec3::Zero());
-  B.f.assign(nb, Vec3::Zero()); B.t.assign(2 * nb, Vec3::Zero());
+  B.ft.assign(4 * nb, Vec3::Zero());
   B.broken.assign(nb, kIntact);
   B.intact = nb;
   for (std::size_t k = 0; k < nb; ++k) {
@@ -331,9 +331,7 @@ void Simulation::rebuild() {
     const std::uint32_t i = new_i_[k], j = new_j_[k];
     c_.i[k] = i;
     c_.j[k] = j;
-    c_.f[k].setZero();
-    c_.t[2 * k].setZero();
-    c_.t[2 * k + 1].setZero();
+    for (int q = 0; q < 4; ++q) c_.ft[4 * k + q].setZero();
     while (o < no && (c_old_.i[o] < i || (c_old_.i[o] == i && c_old_.j[o] < j))) ++o;
     if (o < no && c_old_.i[o] == i && c_old_.j[o] == j) {
       c_.hist[k] = c_old_.hist[o];
@@ -531,6 +529,25 @@ void Simulation::process_breaks() {
   }
 }
 
+// Sum one particle's list entries into acc = (force, torque), in list order: entry en selects the
+// record ft + 6 en (force and torque on this body, contiguous doubles of the Vec3 array).
+template <bool Rot>
+inline void accumulate(const std::uint32_t* first, const std::uint32_t* last, const double* ft, double* acc) {
+  double fx = acc[0], fy = acc[1], fz = acc[2], tx = acc[3], ty = acc[4], tz = acc[5];
+  for (; first != last; ++first) {
+    const double* rec = ft + 6 * static_cast<std::size_t>(*first);
+    fx += rec[0];
+    fy += rec[1];
+    fz += rec[2];
+    if constexpr (Rot) {
+      tx += rec[3];
+      ty += rec[4];
+      tz += rec[5];
+    }
+  }
+  acc[0] = fx; acc[1] = fy; acc[2] = fz; acc[3] = tx; acc[4] = ty; acc[5] = tz;
+}
+
 // Sum per particle in a fixed order (contacts by partner, bonds by partner, walls by index), local
 // damping, then v(n+1) = v(n+1/2) + dt/2 a(n+1) (kick = false at construction: forces only); with
 // drift_next, the next step's kick-drift follows in the same pass.
@@ -543,29 +560,24 @@ void Simulation::gather_kick(bool kick, bool drift_next) {
   // Blow-up bound: the given speed, or no particle moving more than 5 % of the smallest radius per step.
   const double bound = max_speed_ > 0.0 ? max_speed_ : 0.05 * rmin_ / dt_;
   const std::size_t n = p_.size();
-  const bool has_bonds = !bonds_.f.empty();
-  const Vec3* __restrict cf = c_.f.data();
-  const Vec3* __restrict ct = c_.t.data();
-  const Vec3* __restrict bf = bonds_.f.data();
-  const Vec3* __restrict bt = bonds_.t.data();
+  const bool has_bonds = !bonds_.ft.empty();
+  const double* cft = c_.ft.empty() ? nullptr : c_.ft[0].data();
+  const double* bft = bonds_.ft.empty() ? nullptr : bonds_.ft[0].data();
+  const std::uint32_t* ccsr = ccsr_.data();
+  const std::uint32_t* bcsr = bcsr_.data();
   parallel_chunks(n, psum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
     double local = 0.0, moved = 0.0;
     std::int64_t bad = -1;
     for (std::size_t k = b; k < e; ++k) {
-      Vec3 F = Vec3::Zero(), T = Vec3::Zero();
-      // Branch-free: entry en = 2 q + side; the second body gets -f (multiplying by -1 is exact).
-      for (std::uint32_t s = ccsr_start_[k]; s < ccsr_start_[k + 1]; ++s) {
-        const std::uint32_t en = ccsr_[s];
-        F += (1.0 - 2.0 * static_cast<double>(en & 1u)) * cf[en >> 1];
-        if (rot) T += ct[en];
+      double acc[6] = {0, 0, 0, 0, 0, 0};  // force, torque
+      if (rot) {
+        accumulate<true>(ccsr + ccsr_start_[k], ccsr + ccsr_start_[k + 1], cft, acc);
+        if (has_bonds) accumulate<true>(bcsr + bcsr_start_[k], bcsr + bcsr_start_[k + 1], bft, acc);
+      } else {
+        accumulate<false>(ccsr + ccsr_start_[k], ccsr + ccsr_start_[k + 1], cft, acc);
+        if (has_bonds) accumulate<false>(bcsr + bcsr_start_[k], bcsr + bcsr_start_[k + 1], bft, acc);
       }
-      if (has_bonds) {
-        for (std::uint32_t s = bcsr_start_[k]; s < bcsr_start_[k + 1]; ++s) {
-          const std::uint32_t en = bcsr_[s];
-          F += (1.0 - 2.0 * static_cast<double>(en & 1u)) * bf[en >> 1];
-          if (rot) T += bt[en];
-        }
-      }
+      Vec3 F(acc[0], acc[1], acc[2]), T(acc[3], acc[4], acc[5]);
       for (std::uint32_t s = wcsr_start_[k]; s < wcsr_start_[k + 1]; ++s) {
         F += wc_.f[s];
         if (rot) T += wc_.t[s];
@@ -736,7 +748,7 @@ double Simulation::unbalanced_force_ratio() const {
     }
   for (std::size_t k = 0; k < c_.size(); ++k)
     if (c_.touching[k]) {
-      csum += c_.f[k].norm();
+      csum += c_.force_on_i(k).norm();
       ++nc;
     }
   for (std::size_t k = 0; k < wc_.size(); ++k)
@@ -746,7 +758,7 @@ double Simulation::unbalanced_force_ratio() const {
     }
   for (std::size_t k = 0; k < bonds_.size(); ++k)
     if (bonds_.broken[k] == kIntact) {
-      csum += bonds_.f[k].norm();
+      csum += bonds_.force_on_a(k).norm();
       ++nc;
     }
   if (nf == 0 || nc == 0 || csum == 0.0) return 0.0;

@@ -37,17 +37,19 @@ struct ParticleStore {
 struct PairContacts {
   std::vector<std::uint32_t> i, j;
   std::vector<Vec3> hist;          // shear history, law-defined (linear: shear displacement)
-  std::vector<Vec3> f;             // force on i (j receives -f)
-  std::vector<Vec3> t;             // torques: t[2k] on i, t[2k + 1] on j (indexed like the CSR entries)
+  // Outputs per body, indexed like the per-particle list entries en = 2 k + side: ft[2 en] is the
+  // force and ft[2 en + 1] the torque on body `side` (0: i, 1: j), so the gather reads one record.
+  std::vector<Vec3> ft;
+  const Vec3& force_on_i(std::size_t k) const { return ft[4 * k]; }
   std::vector<std::uint8_t> touching;
   std::size_t size() const { return i.size(); }
   void reserve(std::size_t n) {
-    reserve_headroom(i, n); reserve_headroom(j, n); reserve_headroom(hist, n); reserve_headroom(f, n);
-    reserve_headroom(t, 2 * n); reserve_headroom(touching, n);
+    reserve_headroom(i, n); reserve_headroom(j, n); reserve_headroom(hist, n); reserve_headroom(ft, 4 * n);
+    reserve_headroom(touching, n);
   }
   void resize(std::size_t n) {
     reserve(n);
-    i.resize(n); j.resize(n); hist.resize(n); f.resize(n); t.resize(2 * n); touching.resize(n);
+    i.resize(n); j.resize(n); hist.resize(n); ft.resize(4 * n); touching.resize(n);
   }
 };
 
@@ -75,8 +77,8 @@ struct BondStore {
   std::vector<double> sigma_c, tau_c;  // strengths, Pa
   std::vector<double> fn, mn;          // normal force (compression > 0) and twisting moment (on b)
   std::vector<Vec3> fs, ms;            // shear force and bending moment (on b)
-  std::vector<Vec3> f;                 // output: force on a (b receives -f)
-  std::vector<Vec3> t;                 // output torques: t[2k] on a, t[2k + 1] on b
+  std::vector<Vec3> ft;                // outputs as PairContacts::ft: force, torque on a; force, torque on b
+  const Vec3& force_on_a(std::size_t k) const { return ft[4 * k]; }
   std::vector<std::uint8_t> broken;
   std::size_t intact = 0;
   std::size_t size() const { return a.size(); }

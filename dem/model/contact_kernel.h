@@ -103,9 +103,7 @@ void pair_loop(const Law& law, const ParticleStore& p, PairContacts& c, std::siz
     if (dist2 >= rsum * rsum) {
       if (c.touching[k]) {
         c.touching[k] = 0;
-        c.f[k].setZero();
-        c.t[2 * k].setZero();
-        c.t[2 * k + 1].setZero();
+        for (int q = 0; q < 4; ++q) c.ft[4 * k + q].setZero();
         c.hist[k].setZero();
       }
       continue;
@@ -129,11 +127,12 @@ void pair_loop(const Law& law, const ParticleStore& p, PairContacts& c, std::siz
     const Vec3 fj = contact_force<Law, Shear, Slip>(law, pc, delta, n, vrel, turn, phi, c.hist[k],
                                                     c.touching[k] != 0, dt, info.energy, diss);
     c.touching[k] = 1;
-    c.f[k] = -fj;
+    c.ft[4 * k] = -fj;
+    c.ft[4 * k + 2] = fj;
     if constexpr (Rot) {
       const Vec3 nxf = n.cross(fj);
-      c.t[2 * k] = -li * nxf;      // (li n) x (-fj)
-      c.t[2 * k + 1] = -lj * nxf;  // (-lj n) x fj
+      c.ft[4 * k + 1] = -li * nxf;  // (li n) x (-fj)
+      c.ft[4 * k + 3] = -lj * nxf;  // (-lj n) x fj
     }
   }
 }

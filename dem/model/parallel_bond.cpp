@@ -72,8 +72,7 @@ class ParallelBond final : public BondLaw {
     double* __restrict mn = b.mn.data();
     Vec3* __restrict fs = b.fs.data();
     Vec3* __restrict ms = b.ms.data();
-    Vec3* __restrict fout = b.f.data();
-    Vec3* __restrict tout = b.t.data();
+    Vec3* __restrict out = b.ft.data();
     const double inv_kappa = 1.0 / params_.stiffness_ratio;
     std::size_t failed = 0;
     for (std::size_t k = begin; k < end; ++k) {
@@ -125,19 +124,18 @@ class ParallelBond final : public BondLaw {
       fails = fails || T <= 0.0 || fs[k].squaredNorm() * R2 >= T * T;
       if (fails) {
         broken[k] = kNewlyBroken;
-        fout[k].setZero();
-        tout[2 * k].setZero();
-        tout[2 * k + 1].setZero();
+        for (int q = 0; q < 4; ++q) out[4 * k + q].setZero();
         ++failed;
         continue;
       }
       const Vec3 fb = fn[k] * n + fs[k];  // force on b
-      fout[k] = -fb;
+      out[4 * k] = -fb;
+      out[4 * k + 2] = fb;
       if constexpr (Rot) {
         const Vec3 mb = mn[k] * n + ms[k];  // moment on b
         const Vec3 nxf = n.cross(fs[k]);    // n x fb (the normal part has no lever)
-        tout[2 * k] = -la * nxf - mb;       // (la n) x (-fb) - mb
-        tout[2 * k + 1] = -lb * nxf + mb;   // (-lb n) x fb + mb
+        out[4 * k + 1] = -la * nxf - mb;    // (la n) x (-fb) - mb
+        out[4 * k + 3] = -lb * nxf + mb;    // (-lb n) x fb + mb
       }
     }
     return failed;
