@@ -111,26 +111,23 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
   p_.broken.assign(n, 0);
   p_.x_ref = p_.x;
   p_.r_ref = p_.r;
-  {
-    std::vector<std::uint32_t> sorted_ids(p_.id);
-    std::sort(sorted_ids.begin(), sorted_ids.end());
-    if (std::adjacent_find(sorted_ids.begin(), sorted_ids.end()) != sorted_ids.end())
-      throw std::invalid_argument("specimen: particle ids are not unique");
-  }
+  by_id_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) by_id_[k] = {p_.id[k], static_cast<std::uint32_t>(k)};
+  std::sort(by_id_.begin(), by_id_.end());
+  for (std::size_t k = 1; k < n; ++k)
+    if (by_id_[k].first == by_id_[k - 1].first)
+      throw std::invalid_argument(fmt::format("specimen: particle id {} appears twice", by_id_[k].first));
 
   // Bonds in canonical order.
   const std::size_t nb = s.bonds.size();
   std::vector<std::size_t> border(nb);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> ends(nb);
   {
-    std::vector<std::pair<std::uint32_t, std::size_t>> by_id(n);
-    for (std::size_t k = 0; k < n; ++k) by_id[k] = {p_.id[k], k};
-    std::sort(by_id.begin(), by_id.end());
     auto find = [&](std::uint32_t id, std::size_t bond) {
-      auto it = std::lower_bound(by_id.begin(), by_id.end(), std::make_pair(id, std::size_t{0}));
-      if (it == by_id.end() || it->first != id)
+      auto it = std::lower_bound(by_id_.begin(), by_id_.end(), std::make_pair(id, std::uint32_t{0}));
+      if (it == by_id_.end() || it->first != id)
         throw std::invalid_argument(fmt::format("bond {}: unknown particle id {}", bond, id));
-      return static_cast<std::uint32_t>(it->second);
+      return it->second;
     };
     for (std::size_t k = 0; k < nb; ++k) {
       std::uint32_t a = find(s.bonds[k].a, k), b = find(s.bonds[k].b, k);
@@ -226,9 +223,9 @@ void Simulation::set_threads(int threads) {
 }
 
 std::size_t Simulation::index_of(std::uint32_t id) const {
-  for (std::size_t k = 0; k < p_.size(); ++k)
-    if (p_.id[k] == id) return k;
-  throw std::out_of_range(fmt::format("no particle with id {}", id));
+  const auto it = std::lower_bound(by_id_.begin(), by_id_.end(), std::make_pair(id, std::uint32_t{0}));
+  if (it == by_id_.end() || it->first != id) throw std::out_of_range(fmt::format("no particle with id {}", id));
+  return it->second;
 }
 
 void Simulation::check_dt(double dt) const {

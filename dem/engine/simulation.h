@@ -14,6 +14,7 @@
 #include <memory>
 #include <span>
 #include <stdexcept>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -173,6 +174,7 @@ class Simulation {
   std::vector<std::uint32_t> wcsr_start_;
   CellList cells_;
   std::vector<std::uint32_t> new_i_, new_j_, fill_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> by_id_;  // (id, storage index), sorted
 
   // deterministic per-chunk partial sums
   struct ChunkSums {
