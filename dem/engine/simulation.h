@@ -14,6 +14,7 @@
 #include <memory>
 #include <span>
 #include <stdexcept>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -137,7 +138,8 @@ class Simulation {
   void build_contact_csr();
   void compute_forces();
   void process_breaks();
-  void gather_kick(bool kick);
+  void gather_kick(bool kick, bool drift_next);
+  double kick_drift_one(std::size_t k, double hdt, double dt, bool rot);
   void update_critical_dt();
   void check_dt(double dt) const;
   [[noreturn]] void blow_up(std::size_t k) const;
@@ -149,7 +151,7 @@ class Simulation {
   std::unique_ptr<BondLaw> bond_law_;
   int threads_ = 1;
   double skin_ = 0.0;
-  double dt_ = 0.0, dt_crit_ = 0.0, time_ = 0.0;
+  double dt_ = 0.0, dt_next_ = 0.0, dt_crit_ = 0.0, time_ = 0.0;
   std::int64_t step_ = 0, rebuilds_ = 0;
   bool rebuild_requested_ = true;
   double max_speed_ = 0.0;
@@ -172,6 +174,7 @@ class Simulation {
   std::vector<std::uint32_t> wcsr_start_;
   CellList cells_;
   std::vector<std::uint32_t> new_i_, new_j_, fill_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> by_id_;  // (id, storage index), sorted
 
   // deterministic per-chunk partial sums
   struct ChunkSums {

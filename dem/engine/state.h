@@ -14,6 +14,13 @@ namespace rockdem {
 
 using Vec3 = Eigen::Vector3d;
 
+// Grow a buffer's capacity with 50 % headroom, so that lists rebuilt inside the time loop stop
+// allocating once they have reached their working size.
+template <class V>
+void reserve_headroom(V& v, std::size_t n) {
+  if (v.capacity() < n) v.reserve(n + n / 2 + 64);
+}
+
 struct ParticleStore {
   std::vector<std::uint32_t> id;   // stable id (Specimen::id)
   std::vector<Vec3> x, v, w;       // position, velocity, angular velocity
@@ -30,12 +37,19 @@ struct ParticleStore {
 struct PairContacts {
   std::vector<std::uint32_t> i, j;
   std::vector<Vec3> hist;          // shear history, law-defined (linear: shear displacement)
-  std::vector<Vec3> f;             // force on i (j receives -f)
-  std::vector<Vec3> ti, tj;        // torques on i and j
+  // Outputs per body, indexed like the per-particle list entries en = 2 k + side: ft[2 en] is the
+  // force and ft[2 en + 1] the torque on body `side` (0: i, 1: j), so the gather reads one record.
+  std::vector<Vec3> ft;
+  const Vec3& force_on_i(std::size_t k) const { return ft[4 * k]; }
   std::vector<std::uint8_t> touching;
   std::size_t size() const { return i.size(); }
+  void reserve(std::size_t n) {
+    reserve_headroom(i, n); reserve_headroom(j, n); reserve_headroom(hist, n); reserve_headroom(ft, 4 * n);
+    reserve_headroom(touching, n);
+  }
   void resize(std::size_t n) {
-    i.resize(n); j.resize(n); hist.resize(n); f.resize(n); ti.resize(n); tj.resize(n); touching.resize(n);
+    reserve(n);
+    i.resize(n); j.resize(n); hist.resize(n); ft.resize(4 * n); touching.resize(n);
   }
 };
 
@@ -45,7 +59,12 @@ struct WallContacts {
   std::vector<Vec3> hist, f, t;    // shear history; force and torque on the particle
   std::vector<std::uint8_t> touching;
   std::size_t size() const { return p.size(); }
+  void reserve(std::size_t n) {
+    reserve_headroom(p, n); reserve_headroom(wall, n); reserve_headroom(hist, n); reserve_headroom(f, n);
+    reserve_headroom(t, n); reserve_headroom(touching, n);
+  }
   void resize(std::size_t n) {
+    reserve(n);
     p.resize(n); wall.resize(n); hist.resize(n); f.resize(n); t.resize(n); touching.resize(n);
   }
 };
@@ -58,7 +77,8 @@ struct BondStore {
   std::vector<double> sigma_c, tau_c;  // strengths, Pa
   std::vector<double> fn, mn;          // normal force (compression > 0) and twisting moment (on b)
   std::vector<Vec3> fs, ms;            // shear force and bending moment (on b)
-  std::vector<Vec3> f, ta, tb;         // outputs: force on a, torques on a and b
+  std::vector<Vec3> ft;                // outputs as PairContacts::ft: force, torque on a; force, torque on b
+  const Vec3& force_on_a(std::size_t k) const { return ft[4 * k]; }
   std::vector<std::uint8_t> broken;
   std::size_t intact = 0;
   std::size_t size() const { return a.size(); }
