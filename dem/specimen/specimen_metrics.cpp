@@ -161,29 +161,35 @@ std::vector<std::size_t> find_floaters(const Specimen& s, unsigned min_contacts,
   return out;
 }
 
+void remove_particles(Specimen& s, const std::vector<char>& drop) {
+  if (drop.size() != s.size())
+    throw std::invalid_argument(fmt::format("remove_particles: {} flags for {} particles", drop.size(), s.size()));
+  std::unordered_set<std::uint32_t> dropped_ids;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (drop[i]) {
+      dropped_ids.insert(s.id[i]);
+      continue;
+    }
+    s.id[k] = s.id[i];
+    s.position[k] = s.position[i];
+    s.radius[k] = s.radius[i];
+    ++k;
+  }
+  s.id.resize(k);
+  s.position.resize(k);
+  s.radius.resize(k);
+  std::erase_if(s.bonds, [&](const BondSpec& b) { return dropped_ids.count(b.a) || dropped_ids.count(b.b); });
+}
+
 std::size_t remove_floaters(Specimen& s, unsigned min_contacts, double gap_tolerance) {
   std::size_t removed = 0;
   for (;;) {
     const auto floaters = find_floaters(s, min_contacts, gap_tolerance);
     if (floaters.empty()) return removed;
     std::vector<char> drop(s.size(), 0);
-    std::unordered_set<std::uint32_t> dropped_ids;
-    for (std::size_t i : floaters) {
-      drop[i] = 1;
-      dropped_ids.insert(s.id[i]);
-    }
-    std::size_t k = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      if (drop[i]) continue;
-      s.id[k] = s.id[i];
-      s.position[k] = s.position[i];
-      s.radius[k] = s.radius[i];
-      ++k;
-    }
-    s.id.resize(k);
-    s.position.resize(k);
-    s.radius.resize(k);
-    std::erase_if(s.bonds, [&](const BondSpec& b) { return dropped_ids.count(b.a) || dropped_ids.count(b.b); });
+    for (std::size_t i : floaters) drop[i] = 1;
+    remove_particles(s, drop);
     removed += floaters.size();
   }
 }

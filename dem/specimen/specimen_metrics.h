@@ -36,6 +36,8 @@ double bonds_per_particle(const Specimen& s);
 
 // Storage indices of particles with fewer than `min_contacts` contacts (gap <= gap_tolerance).
 std::vector<std::size_t> find_floaters(const Specimen& s, unsigned min_contacts, double gap_tolerance);
+// Removes the particles with drop[i] != 0 (storage index) and every bond that touches one of them.
+void remove_particles(Specimen& s, const std::vector<char>& drop);
 // Removes floaters and their bonds, repeating until none is left (removing one can make a neighbour a
 // floater). Ids of the others are kept. Returns the number removed.
 std::size_t remove_floaters(Specimen& s, unsigned min_contacts, double gap_tolerance);

@@ -1,0 +1,142 @@
+// Random dense packing by radius growth on the engine: the stated targets (stress, balance, particle count
+// from the porosity, size distribution) are reached, the packing is geometrically sound, and it is
+// reproducible from its seed.
+#include "specimen/contact_pairs.h"
+#include "specimen/random_dense_packing.h"
+#include "specimen/sample_statistics.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <numbers>
+
+namespace rockdem {
+namespace {
+
+// A small prism (30 x 30 x 60 mm, about 150 spheres of D = 7 mm) so that a genesis takes about a second.
+// Genesis time varies a lot with the seed (10 000 to 200 000 steps here, see docs/performance.md); these
+// seeds are among the quick ones, the checks hold for any.
+RandomDensePackingParams small_params(std::uint64_t seed) {
+  RandomDensePackingParams p;
+  p.box = {Vec3::Zero(), Vec3(0.03, 0.03, 0.06)};
+  p.target_porosity = 0.45;  // looser than the seed-001 default: walls dominate a box this small
+  p.seed = seed;
+  p.engine.integration.threads = 1;
+  return p;
+}
+
+struct Genesis {
+  Specimen specimen;
+  RandomDensePackingReport report;
+};
+
+const Genesis& genesis(std::uint64_t seed, bool remove_floaters = false) {
+  static std::map<std::pair<std::uint64_t, bool>, Genesis> cache;
+  auto it = cache.find({seed, remove_floaters});
+  if (it == cache.end()) {
+    RandomDensePackingParams p = small_params(seed);
+    p.remove_floaters = remove_floaters;
+    Genesis g;
+    g.specimen = random_dense_packing(p, &g.report);
+    it = cache.emplace(std::make_pair(seed, remove_floaters), std::move(g)).first;
+  }
+  return it->second;
+}
+
+TEST(SpecimenRandomDense, ReachesStressAndBalance) {
+  const RandomDensePackingParams p = small_params(1);
+  const auto& g = genesis(1);
+  EXPECT_LT(g.report.unbalanced_ratio, p.unbalanced_tolerance);
+  EXPECT_NEAR(g.report.locked_in_stress, p.locked_in_stress, p.stress_tolerance * p.locked_in_stress);
+  // Isotropic: each axis within a factor 2 of the mean in a box of only 4 x 4 x 6 diameters.
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_GT(g.report.wall_stress[k], 0.5 * g.report.locked_in_stress) << "axis " << k;
+    EXPECT_LT(g.report.wall_stress[k], 2.0 * g.report.locked_in_stress) << "axis " << k;
+  }
+  EXPECT_GT(g.report.steps, 0);
+}
+
+TEST(SpecimenRandomDense, ParticleCountFollowsTheTargetPorosity) {
+  // Without floater removal every placed particle is kept; undoing the common stress-installation factor
+  // gives the drawn radii: their volume just reaches (1 - n) V_box, one particle fewer does not.
+  const RandomDensePackingParams p = small_params(1);
+  const auto& g = genesis(1);
+  ASSERT_EQ(g.specimen.size(), g.report.particles_placed);
+  double v = 0.0, last = 0.0;
+  for (double r : g.specimen.radius) {
+    last = 4.0 / 3.0 * std::numbers::pi * std::pow(r / g.report.radius_scale, 3);
+    v += last;
+  }
+  const double target = (1.0 - p.target_porosity) * p.box.size().prod();
+  EXPECT_GE(v, target * (1.0 - 1e-12));
+  // Radii are in id order and the last id is the last drawn.
+  EXPECT_LT(v - last, target);
+  // Sizes: KS against the truncated normal of the diameters (alpha = 1e-3, fixed seed).
+  const Distribution d = p.sizes.diameters();
+  std::vector<double> diameters;
+  for (double r : g.specimen.radius) diameters.push_back(2.0 * r / g.report.radius_scale);
+  EXPECT_GT(ks_test(diameters, [&](double x) { return d.cdf(x); }).p, 1e-3);
+}
+
+TEST(SpecimenRandomDense, GeometryIsSound) {
+  const RandomDensePackingParams p = small_params(1);
+  const auto& g = genesis(1);
+  const Specimen& s = g.specimen;
+  ASSERT_GT(s.size(), 50u);
+  // Overlaps at a locked-in stress of 1 MPa with Kn = pi D E / 4 are about F / Kn ~ 1e-8 m (1e-6 D); allow 1e-4 D
+  // for the most loaded contact. The walls press as hard, so spheres stick out of the box by as little.
+  const double d = p.sizes.mean_diameter;
+  for (const NearPair& c : near_pairs(s.position, s.radius, 0.0)) EXPECT_GT(c.gap, -1e-4 * d);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    EXPECT_TRUE(((s.position[i].array() - s.radius[i]) >= p.box.lo.array() - 1e-4 * d).all()) << "particle " << i;
+    EXPECT_TRUE(((s.position[i].array() + s.radius[i]) <= p.box.hi.array() + 1e-4 * d).all()) << "particle " << i;
+  }
+  // Every pair within the bond gap tolerance is bonded, and nothing else.
+  EXPECT_EQ(s.bonds.size(), near_pairs(s.position, s.radius, p.bond_gap_tolerance * d).size());
+  EXPECT_DOUBLE_EQ(g.report.metrics.bonds_per_particle, g.report.metrics.coordination);
+  // A mechanically stable packing: the interior particles average more than 4 contacts (a frictional
+  // sphere packing needs at least 4, a frictionless one 6, in the isostatic limit).
+  EXPECT_GT(g.report.metrics.interior_coordination, 4.0);
+  // Ids are 0..N-1 after floater removal and bonds refer to them.
+  for (std::size_t i = 0; i < s.size(); ++i) EXPECT_EQ(s.id[i], i);
+  for (const BondSpec& b : s.bonds) EXPECT_LT(b.b, s.size());
+  EXPECT_EQ(s.provenance.packing, "random_dense");
+}
+
+TEST(SpecimenRandomDense, FloatersAreRemovedOnRequest) {
+  EXPECT_EQ(genesis(1).report.floaters_removed, 0u);
+  const auto& removed = genesis(2, true);
+  EXPECT_GT(removed.report.floaters_found, 0u);
+  EXPECT_EQ(removed.report.floaters_removed, removed.report.floaters_found);
+  EXPECT_EQ(removed.specimen.size(), removed.report.particles_placed - removed.report.floaters_found);
+}
+
+TEST(SpecimenRandomDense, SameSeedSameSpecimenOtherSeedOther) {
+  const auto& a = genesis(1);
+  RandomDensePackingParams p = small_params(1);
+  const Specimen b = random_dense_packing(p);
+  ASSERT_EQ(a.specimen.size(), b.size());
+  ASSERT_EQ(a.specimen.bonds.size(), b.bonds.size());
+  EXPECT_EQ(std::memcmp(a.specimen.position.data(), b.position.data(), b.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.specimen.radius.data(), b.radius.data(), b.size() * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(a.specimen.bonds.data(), b.bonds.data(), b.bonds.size() * sizeof(BondSpec)), 0);
+  const auto& c = genesis(3);
+  EXPECT_TRUE(c.specimen.size() != b.size() ||
+              std::memcmp(c.specimen.position.data(), b.position.data(), b.size() * sizeof(Vec3)) != 0);
+}
+
+TEST(SpecimenRandomDense, BadParametersAreRefusedWithTheirValue) {
+  RandomDensePackingParams p = small_params(1);
+  p.target_porosity = 0.05;
+  try {
+    random_dense_packing(p);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("target_porosity 0.05"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace rockdem
