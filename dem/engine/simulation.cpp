@@ -111,26 +111,23 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
   p_.broken.assign(n, 0);
   p_.x_ref = p_.x;
   p_.r_ref = p_.r;
-  {
-    std::vector<std::uint32_t> sorted_ids(p_.id);
-    std::sort(sorted_ids.begin(), sorted_ids.end());
-    if (std::adjacent_find(sorted_ids.begin(), sorted_ids.end()) != sorted_ids.end())
-      throw std::invalid_argument("specimen: particle ids are not unique");
-  }
+  by_id_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) by_id_[k] = {p_.id[k], static_cast<std::uint32_t>(k)};
+  std::sort(by_id_.begin(), by_id_.end());
+  for (std::size_t k = 1; k < n; ++k)
+    if (by_id_[k].first == by_id_[k - 1].first)
+      throw std::invalid_argument(fmt::format("specimen: particle id {} appears twice", by_id_[k].first));
 
   // Bonds in canonical order.
   const std::size_t nb = s.bonds.size();
   std::vector<std::size_t> border(nb);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> ends(nb);
   {
-    std::vector<std::pair<std::uint32_t, std::size_t>> by_id(n);
-    for (std::size_t k = 0; k < n; ++k) by_id[k] = {p_.id[k], k};
-    std::sort(by_id.begin(), by_id.end());
     auto find = [&](std::uint32_t id, std::size_t bond) {
-      auto it = std::lower_bound(by_id.begin(), by_id.end(), std::make_pair(id, std::size_t{0}));
-      if (it == by_id.end() || it->first != id)
+      auto it = std::lower_bound(by_id_.begin(), by_id_.end(), std::make_pair(id, std::uint32_t{0}));
+      if (it == by_id_.end() || it->first != id)
         throw std::invalid_argument(fmt::format("bond {}: unknown particle id {}", bond, id));
-      return static_cast<std::uint32_t>(it->second);
+      return it->second;
     };
     for (std::size_t k = 0; k < nb; ++k) {
       std::uint32_t a = find(s.bonds[k].a, k), b = find(s.bonds[k].b, k);
@@ -151,9 +148,10 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
   B.a.resize(nb); B.b.resize(nb); B.spec.resize(nb);
   B.radius.resize(nb); B.area.resize(nb); B.inertia.resize(nb); B.polar.resize(nb); B.kn.resize(nb); B.ks.resize(nb);
   B.sigma_c.resize(nb); B.tau_c.resize(nb);
+
   B.fn.assign(nb, 0.0); B.mn.assign(nb, 0.0);
   B.fs.assign(nb, Vec3::Zero()); B.ms.assign(nb, Vec3::Zero());
-  B.f.assign(nb, Vec3::Zero()); B.ta.assign(nb, Vec3::Zero()); B.tb.assign(nb, Vec3::Zero());
+  B.ft.assign(4 * nb, Vec3::Zero());
   B.broken.assign(nb, kIntact);
   B.intact = nb;
   for (std::size_t k = 0; k < nb; ++k) {
@@ -179,6 +177,9 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
     bcsr_[fill_[B.b[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
   }
   bsum_.resize(chunk_count(nb));
+  events_.reserve(nb);  // every bond breaks at most once: no allocation in the time loop
+  csum_.reserve(512);  // the most chunks a range is cut into (parallel.h)
+  wsum_.reserve(512);
   psum_.resize(chunk_count(n));
   if (ip.local_damping > 0.0) fdamp_.assign(n, Vec3::Zero());
 
@@ -211,7 +212,7 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
   }
   max_speed_ = ip.max_speed;
   compute_forces();  // velocities are zero: only elastic forces of initial overlaps
-  gather_kick(false);
+  gather_kick(false, false);
   e_initial_ = energy().stored();
 }
 
@@ -222,9 +223,9 @@ void Simulation::set_threads(int threads) {
 }
 
 std::size_t Simulation::index_of(std::uint32_t id) const {
-  for (std::size_t k = 0; k < p_.size(); ++k)
-    if (p_.id[k] == id) return k;
-  throw std::out_of_range(fmt::format("no particle with id {}", id));
+  const auto it = std::lower_bound(by_id_.begin(), by_id_.end(), std::make_pair(id, std::uint32_t{0}));
+  if (it == by_id_.end() || it->first != id) throw std::out_of_range(fmt::format("no particle with id {}", id));
+  return it->second;
 }
 
 void Simulation::check_dt(double dt) const {
@@ -242,42 +243,54 @@ void Simulation::set_dt(double dt) {
 }
 
 // ---------------------------------------------------------------------------------------------------
-// Time loop: kick-drift, walls, neighbour list, forces, gather-kick.
+// Time loop. Velocity Verlet: kick-drift, walls, neighbour list, forces, gather-kick. Inside one call of
+// step(n) the post-force half-kick of a step is fused with the pre-force kick-drift of the next one (one
+// pass over the particles instead of two); the last step of the call ends at integer time.
 
 void Simulation::step(std::int64_t nsteps) {
+  if (nsteps <= 0) return;
+  dt_next_ = dt_;
+  kick_drift();
   for (std::int64_t s = 0; s < nsteps; ++s) {
-    kick_drift();
     move_walls();
     if (needs_rebuild()) rebuild();
     compute_forces();
-    gather_kick(true);
+    gather_kick(true, s + 1 < nsteps);
     time_ += dt_;
+    dt_ = dt_next_;
     ++step_;
   }
+}
+
+// One particle's kick (dt/2 a) and drift (dt v); returns the square of its drift since the last
+// neighbour rebuild (displacement plus radius growth; a square root only when the radius grew).
+inline double Simulation::kick_drift_one(std::size_t k, double hdt, double dt, bool rot) {
+  if (!p_.fixed[k]) {
+    Vec3 f = p_.f[k];
+    if (!fdamp_.empty()) f += fdamp_[k];
+    p_.v[k] += (hdt / p_.m[k]) * f;
+    if (rot) p_.w[k] += (hdt / p_.inertia[k]) * p_.t[k];
+  }
+  p_.x[k] += dt * p_.v[k];
+  const double dx2 = (p_.x[k] - p_.x_ref[k]).squaredNorm();
+  const double dr = p_.r[k] - p_.r_ref[k];
+  if (dr <= 0.0) return dx2;
+  const double drift = std::sqrt(dx2) + dr;
+  return drift * drift;
 }
 
 // v(n+1/2) = v(n) + dt/2 a(n); x(n+1) = x(n) + dt v(n+1/2); the same for the spins.
 void Simulation::kick_drift() {
   const double dt = dt_, hdt = 0.5 * dt_;
   const bool rot = params_.integration.rotation;
-  const bool damp = !fdamp_.empty();
-  const std::size_t n = p_.size();
-  parallel_chunks(n, psum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
+  parallel_chunks(p_.size(), psum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
     double moved = 0.0;
-    for (std::size_t k = b; k < e; ++k) {
-      if (!p_.fixed[k]) {
-        Vec3 f = p_.f[k];
-        if (damp) f += fdamp_[k];
-        p_.v[k] += (hdt / p_.m[k]) * f;
-        if (rot) p_.w[k] += (hdt / p_.inertia[k]) * p_.t[k];
-      }
-      p_.x[k] += dt * p_.v[k];
-      moved = std::max(moved, (p_.x[k] - p_.x_ref[k]).norm() + std::max(0.0, p_.r[k] - p_.r_ref[k]));
-    }
+    for (std::size_t k = b; k < e; ++k) moved = std::max(moved, kick_drift_one(k, hdt, dt, rot));
     psum_[c].moved = moved;
   });
   max_moved_ = 0.0;
   for (const auto& cs : psum_) max_moved_ = std::max(max_moved_, cs.moved);
+  max_moved_ = std::sqrt(max_moved_);
 }
 
 void Simulation::move_walls() {
@@ -315,9 +328,7 @@ void Simulation::rebuild() {
     const std::uint32_t i = new_i_[k], j = new_j_[k];
     c_.i[k] = i;
     c_.j[k] = j;
-    c_.f[k].setZero();
-    c_.ti[k].setZero();
-    c_.tj[k].setZero();
+    for (int q = 0; q < 4; ++q) c_.ft[4 * k + q].setZero();
     while (o < no && (c_old_.i[o] < i || (c_old_.i[o] == i && c_old_.j[o] < j))) ++o;
     if (o < no && c_old_.i[o] == i && c_old_.j[o] == j) {
       c_.hist[k] = c_old_.hist[o];
@@ -329,6 +340,7 @@ void Simulation::rebuild() {
   }
   // Sphere-wall candidates, sorted by (particle, wall).
   std::swap(wc_, wc_old_);
+  wc_.reserve(wc_old_.size() + 16);
   wc_.p.clear(); wc_.wall.clear(); wc_.hist.clear(); wc_.f.clear(); wc_.t.clear(); wc_.touching.clear();
   wcsr_start_.assign(n + 1, 0);
   o = 0;
@@ -351,7 +363,7 @@ void Simulation::rebuild() {
   build_contact_csr();
   csum_.resize(chunk_count(c_.size()));
   wsum_.resize(chunk_count(wc_.size(), 64));
-  p_.x_ref = p_.x;
+  p_.x_ref = p_.x;  // same size: no allocation
   p_.r_ref = p_.r;
   rmin_ = std::numeric_limits<double>::infinity();
   for (double r : p_.r) rmin_ = std::min(rmin_, r);
@@ -361,7 +373,7 @@ void Simulation::rebuild() {
   ++rebuilds_;
   update_critical_dt();
   if (params_.integration.adapt_dt && std::isfinite(dt_crit_)) {
-    dt_ = params_.integration.safety * dt_crit_;
+    dt_next_ = params_.integration.safety * dt_crit_;  // from the next step on (this one has drifted)
   } else if (dt_ > 0.0 && dt_ > dt_crit_) {
     throw TimeStepError(fmt::format("at step {}: the contacts now present make the critical time step {:.6g} s, "
                                     "below the time step {:.6g} s; lower dt or use adapt_dt",
@@ -379,6 +391,7 @@ void Simulation::build_contact_csr() {
     ++ccsr_start_[c_.j[k] + 1];
   }
   for (std::size_t k = 0; k < n; ++k) ccsr_start_[k + 1] += ccsr_start_[k];
+  reserve_headroom(ccsr_, 2 * nc);
   ccsr_.resize(2 * nc);
   fill_.assign(ccsr_start_.begin(), ccsr_start_.end() - 1);
   for (std::size_t k = 0; k < nc; ++k) {
@@ -432,35 +445,44 @@ void Simulation::update_critical_dt() {
   dt_crit_ = dtc;
 }
 
+// All force kernels in one parallel region: the chunks of the contacts, wall contacts and bonds form
+// one list, scheduled dynamically (each chunk writes only its own outputs and partial sums).
 void Simulation::compute_forces() {
   const ContactStepInfo ci{dt_, params_.integration.rotation, params_.integration.track_energy};
-  parallel_chunks(c_.size(), csum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
-    ContactDissipation d;
-    contact_law_->pairs(p_, c_, b, e, ci, d);
-    csum_[c].dashpot = d.dashpot;
-    csum_[c].friction = d.friction;
-  });
-  if (!wc_.p.empty()) {
-    parallel_chunks(wc_.size(), wsum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
+  const BondStepInfo bi{dt_, params_.integration.rotation};
+  const std::size_t ncc = csum_.size();
+  const std::size_t nwc = wc_.p.empty() ? 0 : wsum_.size();
+  const std::size_t nbc = bonds_.intact > 0 ? bsum_.size() : 0;
+  const std::size_t nc = c_.size(), nw = wc_.size(), nb = bonds_.size();
+  const long total = static_cast<long>(ncc + nwc + nbc);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_) if (threads_ > 1 && total > 4)
+  for (long q = 0; q < total; ++q) {
+    std::size_t c = static_cast<std::size_t>(q);
+    if (c < ncc) {
       ContactDissipation d;
-      contact_law_->walls(p_, walls_, wc_, b, e, ci, d);
+      contact_law_->pairs(p_, c_, nc * c / ncc, nc * (c + 1) / ncc, ci, d);
+      csum_[c].dashpot = d.dashpot;
+      csum_[c].friction = d.friction;
+      continue;
+    }
+    c -= ncc;
+    if (c < nwc) {
+      ContactDissipation d;
+      contact_law_->walls(p_, walls_, wc_, nw * c / nwc, nw * (c + 1) / nwc, ci, d);
       wsum_[c].dashpot = d.dashpot;
       wsum_[c].friction = d.friction;
-    });
+      continue;
+    }
+    c -= nwc;
+    bsum_[c].failed = bond_law_->compute(p_, bonds_, nb * c / nbc, nb * (c + 1) / nbc, bi);
   }
-  if (bonds_.intact > 0) {
-    const BondStepInfo bi{dt_, params_.integration.rotation};
-    parallel_chunks(bonds_.size(), bsum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
-      bsum_[c].failed = bond_law_->compute(p_, bonds_, b, e, bi);
-    });
-    process_breaks();
-  }
+  if (nbc > 0) process_breaks();
   if (params_.integration.track_energy) {
     for (const auto& s : csum_) {
       e_dashpot_ += s.dashpot;
       e_friction_ += s.friction;
     }
-    for (std::size_t c = 0; c < wsum_.size() && !wc_.p.empty(); ++c) {
+    for (std::size_t c = 0; c < nwc; ++c) {
       e_dashpot_ += wsum_[c].dashpot;
       e_friction_ += wsum_[c].friction;
     }
@@ -504,51 +526,65 @@ void Simulation::process_breaks() {
   }
 }
 
+// Sum one particle's list entries into acc = (force, torque), in list order: entry en selects the
+// record ft + 6 en (force and torque on this body, contiguous doubles of the Vec3 array).
+template <bool Rot>
+inline void accumulate(const std::uint32_t* first, const std::uint32_t* last, const double* ft, double* acc) {
+  double fx = acc[0], fy = acc[1], fz = acc[2], tx = acc[3], ty = acc[4], tz = acc[5];
+  for (; first != last; ++first) {
+    const double* rec = ft + 6 * static_cast<std::size_t>(*first);
+    fx += rec[0];
+    fy += rec[1];
+    fz += rec[2];
+    if constexpr (Rot) {
+      tx += rec[3];
+      ty += rec[4];
+      tz += rec[5];
+    }
+  }
+  acc[0] = fx; acc[1] = fy; acc[2] = fz; acc[3] = tx; acc[4] = ty; acc[5] = tz;
+}
+
 // Sum per particle in a fixed order (contacts by partner, bonds by partner, walls by index), local
-// damping, then v(n+1) = v(n+1/2) + dt/2 a(n+1) (kick = false at construction: forces only).
-void Simulation::gather_kick(bool kick) {
+// damping, then v(n+1) = v(n+1/2) + dt/2 a(n+1) (kick = false at construction: forces only); with
+// drift_next, the next step's kick-drift follows in the same pass.
+void Simulation::gather_kick(bool kick, bool drift_next) {
   const double hdt = 0.5 * dt_;
+  const double dt_next = dt_next_, hdt_next = 0.5 * dt_next_;
   const bool rot = params_.integration.rotation;
   const double alpha = params_.integration.local_damping;
   const bool energy = params_.integration.track_energy;
   // Blow-up bound: the given speed, or no particle moving more than 5 % of the smallest radius per step.
   const double bound = max_speed_ > 0.0 ? max_speed_ : 0.05 * rmin_ / dt_;
   const std::size_t n = p_.size();
-  const bool has_bonds = !bonds_.f.empty();
+  const bool has_bonds = !bonds_.ft.empty();
+  const double* cft = c_.ft.empty() ? nullptr : c_.ft[0].data();
+  const double* bft = bonds_.ft.empty() ? nullptr : bonds_.ft[0].data();
+  const std::uint32_t* ccsr = ccsr_.data();
+  const std::uint32_t* bcsr = bcsr_.data();
   parallel_chunks(n, psum_.size(), threads_, [&](std::size_t c, std::size_t b, std::size_t e) {
-    double local = 0.0;
+    double local = 0.0, moved = 0.0;
     std::int64_t bad = -1;
     for (std::size_t k = b; k < e; ++k) {
-      Vec3 F = Vec3::Zero(), T = Vec3::Zero();
-      for (std::uint32_t s = ccsr_start_[k]; s < ccsr_start_[k + 1]; ++s) {
-        const std::uint32_t en = ccsr_[s], q = en >> 1;
-        if (en & 1u) {
-          F -= c_.f[q];
-          if (rot) T += c_.tj[q];
-        } else {
-          F += c_.f[q];
-          if (rot) T += c_.ti[q];
-        }
+      double acc[6] = {0, 0, 0, 0, 0, 0};  // force, torque
+      if (rot) {
+        accumulate<true>(ccsr + ccsr_start_[k], ccsr + ccsr_start_[k + 1], cft, acc);
+        if (has_bonds) accumulate<true>(bcsr + bcsr_start_[k], bcsr + bcsr_start_[k + 1], bft, acc);
+      } else {
+        accumulate<false>(ccsr + ccsr_start_[k], ccsr + ccsr_start_[k + 1], cft, acc);
+        if (has_bonds) accumulate<false>(bcsr + bcsr_start_[k], bcsr + bcsr_start_[k + 1], bft, acc);
       }
-      if (has_bonds) {
-        for (std::uint32_t s = bcsr_start_[k]; s < bcsr_start_[k + 1]; ++s) {
-          const std::uint32_t en = bcsr_[s], q = en >> 1;
-          if (en & 1u) {
-            F -= bonds_.f[q];
-            if (rot) T += bonds_.tb[q];
-          } else {
-            F += bonds_.f[q];
-            if (rot) T += bonds_.ta[q];
-          }
-        }
-      }
+      Vec3 F(acc[0], acc[1], acc[2]), T(acc[3], acc[4], acc[5]);
       for (std::uint32_t s = wcsr_start_[k]; s < wcsr_start_[k + 1]; ++s) {
         F += wc_.f[s];
         if (rot) T += wc_.t[s];
       }
       p_.f[k] = F;
       p_.t[k] = T;
-      if (p_.fixed[k]) continue;
+      if (p_.fixed[k]) {
+        if (drift_next) moved = std::max(moved, kick_drift_one(k, hdt_next, dt_next, rot));
+        continue;
+      }
       Vec3 Ft = F;
       if (alpha > 0.0) {
         // PFC local damping: F_d,i = -alpha |F_i| sign(v_i), per component, with v = v(n+1/2).
@@ -566,10 +602,17 @@ void Simulation::gather_kick(bool kick) {
       if (rot) p_.w[k] += (hdt / p_.inertia[k]) * T;
       const double v2 = p_.v[k].squaredNorm() + (rot ? p_.w[k].squaredNorm() * p_.r[k] * p_.r[k] : 0.0);
       if (bad < 0 && !(v2 <= bound * bound)) bad = static_cast<std::int64_t>(k);
+      if (drift_next) moved = std::max(moved, kick_drift_one(k, hdt_next, dt_next, rot));
     }
     psum_[c].local = local;
     psum_[c].bad = bad;
+    psum_[c].moved = moved;
   });
+  if (drift_next) {
+    max_moved_ = 0.0;
+    for (const auto& cs : psum_) max_moved_ = std::max(max_moved_, cs.moved);
+    max_moved_ = std::sqrt(max_moved_);
+  }
   // Walls: force of the particles on each wall, summed in contact order; boundary work (trapezoid).
   for (auto& w : walls_) {
     w.force_prev = w.force;
@@ -702,7 +745,7 @@ double Simulation::unbalanced_force_ratio() const {
     }
   for (std::size_t k = 0; k < c_.size(); ++k)
     if (c_.touching[k]) {
-      csum += c_.f[k].norm();
+      csum += c_.force_on_i(k).norm();
       ++nc;
     }
   for (std::size_t k = 0; k < wc_.size(); ++k)
@@ -712,7 +755,7 @@ double Simulation::unbalanced_force_ratio() const {
     }
   for (std::size_t k = 0; k < bonds_.size(); ++k)
     if (bonds_.broken[k] == kIntact) {
-      csum += bonds_.f[k].norm();
+      csum += bonds_.force_on_a(k).norm();
       ++nc;
     }
   if (nf == 0 || nc == 0 || csum == 0.0) return 0.0;
