@@ -34,14 +34,14 @@ std::string RandomDensePackingParams::to_toml() const {
              "[specimen]\npacking = \"random_dense\"\nbox_lo = [{:.17g}, {:.17g}, {:.17g}]\n"
              "box_hi = [{:.17g}, {:.17g}, {:.17g}]\ntarget_porosity = {:.17g}\ninitial_radius_factor = {:.17g}\n"
              "growth_stages = {}\nsteps_per_stage = {}\nunbalanced_tolerance = {:.17g}\nlocked_in_stress = {:.17g}\n"
-             "stress_tolerance = {:.17g}\nmax_stress_iterations = {}\nfloater_min_contacts = {}\nremove_floaters = {}\n"
+             "stress_tolerance = {:.17g}\nfloater_min_contacts = {}\nremove_floaters = {}\n"
              "bond_gap_tolerance = {:.17g}\nbond = {}\nseed = {}\nmax_steps = {}\n"
              "[specimen.engine]\ndensity = {:.17g}\ncontact_law = \"{}\"\nyoungs_modulus = {:.17g}\n"
              "stiffness_ratio = {:.17g}\nfriction = {:.17g}\nrestitution = {:.17g}\nlocal_damping = {:.17g}\n"
              "safety = {:.17g}\n",
              box.lo.x(), box.lo.y(), box.lo.z(), box.hi.x(), box.hi.y(), box.hi.z(), target_porosity,
              initial_radius_factor, growth_stages, steps_per_stage, unbalanced_tolerance, locked_in_stress,
-             stress_tolerance, max_stress_iterations, floater_min_contacts, remove_floaters ? "true" : "false",
+             stress_tolerance, floater_min_contacts, remove_floaters ? "true" : "false",
              bond_gap_tolerance, bond ? "true" : "false", seed, max_steps, engine.density, engine.contact.law,
              engine.contact.youngs_modulus, engine.contact.stiffness_ratio, engine.contact.friction,
              engine.contact.restitution, engine.integration.local_damping, engine.integration.safety) +
@@ -276,8 +276,8 @@ class Genesis {
       const double eps = k > 0.0 ? std::clamp(kGain * (target - sigma) / k, -kMaxEps, cap) : cap;
       for (std::size_t i = 0; i < sim_->size(); ++i) sim_->set_radius(i, sim_->radius(i) * (1.0 + eps));
       rep_.radius_scale *= 1.0 + eps;
-      // Rattlers slide around their cages without friction and so without damping; stopping everything
-      // now and then lets the unbalanced-force ratio fall (a quasi-static relaxation).
+      // Rattlers and loose particles keep their speed between contacts (no damping acts on a free
+      // particle); stopping everything now and then lets the unbalanced-force ratio fall (quasi-static).
       if (chunk % kZeroVelocityEvery == 0) zero_velocities();
       advance(kChunk, "stress installation");
       ++rep_.stress_iterations;

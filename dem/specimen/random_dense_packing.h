@@ -4,15 +4,16 @@
 //  1. radii drawn from the size distribution until the spheres fill (1 - target porosity) of the box;
 //  2. centres placed at random without overlap at reduced radii (initial_radius_factor x final), inside
 //     the six walls (platens z, side walls x and y);
-//  3. radii grown to their final values in growth_stages stages, the engine stepping in between, stopping
-//     early if the packing jams first (mean wall stress above locked_in_stress);
-//  4. stabilised: stepped until the unbalanced-force ratio (mean |net force| / mean contact force, the
-//     engine's unbalanced_force_ratio) falls below unbalanced_tolerance;
-//  5. a low isotropic stress locked in: all radii scaled by a common factor (centres fixed) until the mean
-//     wall stress is within stress_tolerance of locked_in_stress, re-stabilising after each scaling;
-//  6. floaters (fewer than floater_min_contacts touching contacts, walls included) counted and, if asked,
+//  3. radii grown to their final values in growth_stages stages of steps_per_stage steps, velocities zeroed
+//     at each stage, stopping early once the packing has jammed (4 touching contacts per particle) and
+//     growing on in 0.5 % stages if it is still loose at the target porosity;
+//  4. stress installation and stabilisation: a servo scales all radii by a common factor (centres kept)
+//     every 50 steps until the mean wall stress is within stress_tolerance of locked_in_stress and the
+//     unbalanced-force ratio (mean |net force| / mean contact force, the engine's unbalanced_force_ratio)
+//     is below unbalanced_tolerance at the same time;
+//  5. floaters (fewer than floater_min_contacts touching contacts, walls included) counted and, if asked,
 //     removed (one pass);
-//  7. bonded: a parallel bond for every pair with gap <= bond_gap_tolerance x D (bonding.h).
+//  6. bonded: a parallel bond for every pair with gap <= bond_gap_tolerance x D (bonding.h).
 // Everything random comes from the scene seed (sizes, positions, bond strengths: seeding.h) and the engine is
 // deterministic for any thread count, so the same seed gives the same specimen bit for bit.
 #include "engine/params.h"
@@ -36,7 +37,6 @@ struct RandomDensePackingParams {
   double unbalanced_tolerance = 1e-2;   // stabilised when the unbalanced-force ratio is below this
   double locked_in_stress = 1e6;        // Pa, compressive mean wall stress after stress installation (0.5 % of the seed-001 UCS)
   double stress_tolerance = 0.2;        // relative
-  int max_stress_iterations = 20;
   unsigned floater_min_contacts = 3;    // a particle with fewer contacts is a floater
   bool remove_floaters = false;        // floaters are reported; removal is optional
   double bond_gap_tolerance = 1e-4;     // x mean diameter D: pairs with gap <= this are bonded (and count as contacts)
@@ -64,7 +64,7 @@ struct RandomDensePackingReport {
   Vec3 wall_stress = Vec3::Zero();  // Pa, compressive mean stress on the x, y and z walls
   double locked_in_stress = 0.0;  // Pa, mean of the three
   double unbalanced_ratio = 0.0;  // at the end of stabilisation
-  int stress_iterations = 0;
+  int stress_iterations = 0;      // servo updates (chunks of 50 steps)
   std::int64_t steps = 0;         // engine steps in all
   double wall_seconds = 0.0;      // genesis time (steady clock; for reports only)
   // Of the final (bonded) specimen, without walls, gap tolerance = bond gap tolerance; metrics.floaters
