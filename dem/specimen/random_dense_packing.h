@@ -34,7 +34,7 @@ struct RandomDensePackingParams {
   double initial_radius_factor = 0.5;   // radii at placement / final radii
   int growth_stages = 20;
   int steps_per_stage = 200;
-  double unbalanced_tolerance = 1e-2;   // stabilised when the unbalanced-force ratio is below this
+  double unbalanced_tolerance = 2e-2;   // stabilised when the unbalanced-force ratio is below this (1e-2: 2.8 x the steps)
   double locked_in_stress = 1e6;        // Pa, compressive mean wall stress after stress installation (0.5 % of the seed-001 UCS)
   double stress_tolerance = 0.2;        // relative
   unsigned floater_min_contacts = 3;    // a particle with fewer contacts is a floater
