@@ -6,6 +6,7 @@
 // (E = 150 GPa, rho = 2630, mu = 0.5, e = 0.015, strengths 50 / 125 MPa), platens moving at 0.03 m/s.
 // Each variant is timed `repeats` times and the median is reported, after a warm-up of 50 steps.
 
+#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <omp.h>
 

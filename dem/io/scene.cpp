@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "io/scene_estimate.h"
-#include "io/specimen_file.h"
+#include "specimen/specimen_file.h"
 #include "io/schema.h"
 
 namespace rockdem {
@@ -328,8 +328,8 @@ void check_specimen_file(const Checker& c, const std::string& file) {
   if (!in || !std::equal(sig, sig + 8, kHdf5Signature))
     c.fail("specimen.file", given, "an HDF5 specimen file", "the file does not start with the HDF5 signature");
   try {
-    (void)read_specimen_file(file);
-  } catch (const Hdf5Error& e) {
+    (void)read_specimen(file);
+  } catch (const SpecimenFileError& e) {
     c.fail("specimen.file", given, "a specimen file with /specimen/{id, position, radius, bonds, bond_strength}", e.what());
   }
 }
@@ -357,7 +357,7 @@ void check_scene(const Scene& s, const Reader& r) {
   if (sp.packing == Packing::RandomDense && sp.file.empty()) {
     if (!(sp.size_min < sp.size_max))
       c.fail("specimen.size_max", c.value("specimen.size_max"), fmt::format("a value above specimen.size_min = {}", sp.size_min));
-    if (sp.size_distribution == SizeDistribution::TruncatedNormal) {
+    if (sp.size_distribution == SizeLaw::TruncatedNormal) {
       const double mass = gsl_cdf_gaussian_P(sp.size_max - 1.0, sp.size_std) - gsl_cdf_gaussian_P(sp.size_min - 1.0, sp.size_std);
       if (!(mass >= kMinWindowMass))
         c.fail("specimen.size_min", fmt::format("the window [{}, {}] x D, which holds {:.3g} of N(1, {}^2)", sp.size_min, sp.size_max, mass, sp.size_std),

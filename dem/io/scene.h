@@ -42,7 +42,7 @@ class SceneError : public std::runtime_error {
 
 // ------------------------------------------------------------------------------------------- sections
 enum class Packing { SimpleCubic, Fcc, Hcp, RandomDense };
-enum class SizeDistribution { Uniform, TruncatedNormal };
+enum class SizeLaw { Uniform, TruncatedNormal };
 enum class ContactModel { Linear, HertzMindlin };
 enum class BondModel { ParallelBond };
 enum class StrengthLaw { Normal, Weibull };
@@ -57,7 +57,7 @@ struct SpecimenParams {
   double height = 0.0;          // m, H along z (the load axis)
   Packing packing = Packing::RandomDense;
   double mean_diameter = 0.0;   // m, D
-  SizeDistribution size_distribution = SizeDistribution::TruncatedNormal;
+  SizeLaw size_distribution = SizeLaw::TruncatedNormal;
   double size_std = 0.25;       // -, standard deviation of d/D (truncated_normal only)
   double size_min = 0.8;        // -, smallest d/D (seed 001: 0.8 D)
   double size_max = 1.2;        // -, largest d/D (seed 001: 1.2 D)

@@ -14,7 +14,7 @@ namespace {
 double mean_cubed_ratio(const SpecimenParams& sp) {
   if (sp.packing != Packing::RandomDense || !sp.file.empty()) return 1.0;
   const double a = sp.size_min, b = sp.size_max;
-  if (sp.size_distribution == SizeDistribution::Uniform) return (std::pow(b, 4) - std::pow(a, 4)) / (4.0 * (b - a));
+  if (sp.size_distribution == SizeLaw::Uniform) return (std::pow(b, 4) - std::pow(a, 4)) / (4.0 * (b - a));
   const int n = 400;
   const double h = (b - a) / n;
   double num = 0.0, den = 0.0;

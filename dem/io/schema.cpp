@@ -369,7 +369,7 @@ std::optional<std::string> irrelevance(const Scene& s, const std::string& key) {
   if (genesis_key && !sp.file.empty()) return "specimen.file is given (the specimen is read, not generated)";
   if (genesis_key && key != "specimen.packing" && sp.packing != Packing::RandomDense)
     return "specimen.packing is a regular lattice (d = D, porosity fixed by the lattice)";
-  if (key == "specimen.size_std" && sp.size_distribution != SizeDistribution::TruncatedNormal)
+  if (key == "specimen.size_std" && sp.size_distribution != SizeLaw::TruncatedNormal)
     return "specimen.size_distribution = \"uniform\"";
   if (key == "material.poisson_ratio" && s.material.contact_law != ContactModel::HertzMindlin)
     return "material.contact_law = \"linear\"";

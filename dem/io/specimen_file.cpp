@@ -65,14 +65,4 @@ Specimen read_specimen_group(const Hdf5File& file, const std::string& group) {
   return s;
 }
 
-void write_specimen_file(const std::string& path, const Specimen& s) {
-  Hdf5File f(path, Hdf5File::Mode::Create);
-  write_specimen_group(f, "/specimen", s);
-}
-
-Specimen read_specimen_file(const std::string& path) {
-  const Hdf5File f(path, Hdf5File::Mode::ReadOnly);
-  return read_specimen_group(f, "/specimen");
-}
-
 }  // namespace rockdem

@@ -13,8 +13,6 @@ namespace rockdem {
 
 void write_specimen_group(Hdf5File& file, const std::string& group, const Specimen& s);
 Specimen read_specimen_group(const Hdf5File& file, const std::string& group);
-
-void write_specimen_file(const std::string& path, const Specimen& s);
-Specimen read_specimen_file(const std::string& path);  // throws Hdf5Error naming the file and object
+// Whole specimen files (format attribute, consistency checks) are dem/specimen/specimen_file.h.
 
 }  // namespace rockdem

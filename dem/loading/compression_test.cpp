@@ -24,6 +24,7 @@
 #include "measure/stress_strain.h"
 #include "rockdem/version.h"
 #include "specimen/from_scene.h"
+#include "specimen/random_dense_packing.h"
 #include "specimen/specimen_metrics.h"
 
 namespace rockdem {
@@ -106,6 +107,7 @@ class CompressionTest {
   RunOptions opt_;
   std::string out_;
   Specimen specimen_;
+  RandomDensePackingReport genesis_;
   std::unique_ptr<Simulation> sim_;
   std::unique_ptr<RunWriter> writer_;
   std::unique_ptr<LoadingProtocol> protocol_;
@@ -131,7 +133,7 @@ class CompressionTest {
 
 void CompressionTest::setup() {
   const auto t0 = Clock::now();
-  specimen_ = specimen_from_scene(s_);
+  specimen_ = specimen_from_scene(s_, &genesis_);
   genesis_s_ = seconds_since(t0);
   if (specimen_.provenance.code_version.empty())
     specimen_.provenance.code_version = fmt::format("rockdem {} ({})", kVersion, kGitRevision);
@@ -342,6 +344,17 @@ void CompressionTest::summarise(RunResult& r) {
   S.set("specimen.particles", sim_->size());
   S.set("specimen.bonds", specimen_.bonds.size());
   S.set("specimen.porosity", box_porosity(specimen_));
+  S.set("specimen.bonds_per_particle", bonds_per_particle(specimen_));
+  if (s_.specimen.file.empty() && s_.specimen.packing == Packing::RandomDense) {
+    S.set("specimen.genesis.interior_porosity", genesis_.metrics.interior_porosity);
+    S.set("specimen.genesis.coordination", genesis_.metrics.coordination);
+    S.set("specimen.genesis.locked_in_stress_Pa", genesis_.locked_in_stress);
+    S.set("specimen.genesis.unbalanced_ratio", genesis_.unbalanced_ratio);
+    S.set("specimen.genesis.floaters", genesis_.floaters_found);
+    S.set("specimen.genesis.floaters_removed", genesis_.floaters_removed);
+    S.set("specimen.genesis.radius_scale", genesis_.radius_scale);
+    S.set("specimen.genesis.steps", genesis_.steps);
+  }
   S.set("specimen.packing", specimen_.provenance.packing);
   S.set("specimen.seed", specimen_.provenance.seed);
   S.set("specimen.effective_area_m2", area_);

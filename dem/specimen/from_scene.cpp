@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "io/scene.h"
+#include "specimen/random_dense_packing.h"
 #include "specimen/regular_packing.h"
 #include "specimen/specimen_file.h"
 
@@ -47,12 +48,31 @@ StrengthModel strength_model_from_scene(const Scene& s) {
   return m;
 }
 
-Specimen specimen_from_scene(const Scene& s) {
+Specimen specimen_from_scene(const Scene& s, RandomDensePackingReport* report) {
   Specimen sp;
   if (!s.specimen.file.empty()) {
     sp = read_specimen(s.specimen.file);
   } else if (s.specimen.packing == Packing::RandomDense) {
-    throw std::invalid_argument("specimen.packing = random_dense is not available in this build");
+    RandomDensePackingParams p;
+    p.box = Box{Vec3::Zero(), Vec3(s.specimen.length, s.specimen.width, s.specimen.height)};
+    const double D = s.specimen.mean_diameter;
+    if (s.specimen.size_distribution == SizeLaw::Uniform) {
+      p.sizes = SizeDistribution::uniform(D, s.specimen.size_min, s.specimen.size_max);
+    } else {
+      p.sizes = SizeDistribution::seed001(D);
+      p.sizes.lower_factor = s.specimen.size_min;
+      p.sizes.upper_factor = s.specimen.size_max;
+      p.sizes.relative_sd = s.specimen.size_std;
+    }
+    p.target_porosity = s.specimen.target_porosity;
+    p.bond = s.bonds.enabled;
+    // bonds.gap_tolerance is relative to the smaller radius; genesis takes it relative to D (about 2 R).
+    p.bond_gap_tolerance = 0.5 * s.bonds.gap_tolerance;
+    p.strengths = strength_model_from_scene(s);
+    p.seed = s.specimen.seed;
+    p.engine.integration.threads = s.numerics.threads;
+    sp = random_dense_packing(p, report);
+    sp.provenance.parameters = s.resolved_toml();
   } else {
     RegularPackingParams p;
     p.lattice = lattice_of(s.specimen.packing);

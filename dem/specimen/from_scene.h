@@ -11,7 +11,10 @@ struct Scene;
 // The bond-strength model of the scene's [bonds] section (tensile law, truncation window, shear mode).
 StrengthModel strength_model_from_scene(const Scene& scene);
 
-// Builds (or reads) the specimen. Bonds are dropped when bonds.enabled is false.
-Specimen specimen_from_scene(const Scene& scene);
+struct RandomDensePackingReport;
+
+// Builds (or reads) the specimen. Bonds are dropped when bonds.enabled is false. For a random dense
+// packing, `report` (if given) receives the genesis report (porosity, coordination, locked-in stress...).
+Specimen specimen_from_scene(const Scene& scene, RandomDensePackingReport* report = nullptr);
 
 }  // namespace rockdem

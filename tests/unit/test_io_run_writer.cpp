@@ -15,6 +15,7 @@
 
 #include "io/run_writer.h"
 #include "io/specimen_file.h"
+#include "specimen/specimen_file.h"
 #include "io/xdmf.h"
 #include "specimen/specimen.h"
 
@@ -135,8 +136,8 @@ TEST(IoRunWriter, SpecimenRoundTripsBitForBit) {
   TempDir dir("specimen_file");
   const std::string path = (dir.path / "specimen.h5").string();
   const Specimen a = specimen(4);
-  write_specimen_file(path, a);
-  const Specimen b = read_specimen_file(path);
+  write_specimen(path, a);
+  const Specimen b = read_specimen(path);
   EXPECT_EQ(b.id, a.id);
   ASSERT_EQ(b.position.size(), a.position.size());
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(b.position[i], a.position[i]);
@@ -148,7 +149,7 @@ TEST(IoRunWriter, SpecimenRoundTripsBitForBit) {
   EXPECT_EQ(b.provenance.packing, "random_dense");
   EXPECT_EQ(b.provenance.seed, 42u);
   EXPECT_EQ(b.provenance.parameters, a.provenance.parameters);
-  EXPECT_THROW(read_specimen_file((dir.path / "missing.h5").string()), Hdf5Error);
+  EXPECT_THROW(read_specimen((dir.path / "missing.h5").string()), SpecimenFileError);
 }
 
 // A child process writes batches and flushes; the parent kills it with SIGKILL while it holds unflushed

@@ -13,6 +13,7 @@
 #include "io/scene.h"
 #include "io/scene_estimate.h"
 #include "io/schema.h"
+#include "specimen/specimen_file.h"
 #include "io/specimen_file.h"
 #include "specimen/specimen.h"
 
@@ -213,7 +214,7 @@ TEST(IoScene, SpecimenFileIsReadInsteadOfGenesis) {
   sp.position = {Vec3(0.01, 0.01, 0.01), Vec3(0.017, 0.01, 0.01)};
   sp.radius = {0.0035, 0.0035};
   sp.bonds = {{0, 1, 5e7, 1.25e8}};
-  write_specimen_file(file.string(), sp);
+  write_specimen(file.string(), sp);
   const Scene s = parse_scene(std::string(kMinimal), "m.toml", {"specimen.file=" + file.string()});
   EXPECT_EQ(s.specimen.file, file.string());
   // Genesis keys have no effect with a specimen file: giving one is a contradiction.

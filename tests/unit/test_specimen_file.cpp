@@ -106,6 +106,7 @@ TEST(SpecimenFile, OtherHdf5AndInconsistentContentAreNamed) {
     f.write("/data", std::vector<double>{1, 2, 3});
   }
   expect_error_naming(other, "not a rockdem specimen");
+  // A run file is a specimen file too (its /specimen group): reuse of an earlier run's specimen.
 
   // A bond to a particle that is not in the specimen.
   Specimen s = small_specimen(3);
@@ -118,10 +119,10 @@ TEST(SpecimenFile, OtherHdf5AndInconsistentContentAreNamed) {
   {
     Hdf5File f(bad, Hdf5File::Mode::Create);
     f.set_attribute("/", "format", std::string("rockdem-specimen"));
-    f.set_attribute("/", "format_version", std::int64_t{1});
-    f.write("/particles/id", std::vector<std::uint32_t>{0});
+    f.set_attribute("/", "format_version", std::int64_t{2});
+    f.write("/specimen/id", std::vector<std::uint32_t>{0});
   }
-  expect_error_naming(bad, "/particles/position");
+  expect_error_naming(bad, "/specimen/position");
   std::filesystem::remove(other);
   std::filesystem::remove(bad);
 }
