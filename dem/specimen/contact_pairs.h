@@ -1,5 +1,5 @@
 #pragma once
-// Pairs of spheres closer than a gap tolerance, found with a uniform cell grid in O(N).
+// Pairs of spheres closer than a gap tolerance, found in O(N) with the engine's cell list.
 // Gap of a pair: |x_i - x_j| - (r_i + r_j) (negative: overlap). Used for bonding, coordination numbers and
 // floaters; brute force is kept for tests.
 #include "specimen/specimen.h"
@@ -16,8 +16,7 @@ struct NearPair {
   double gap = 0.0;   // m
 };
 
-// All pairs with gap <= gap_tolerance, sorted by (i, j). Cell edge 2 r_max + gap_tolerance, so every
-// candidate lies in the 27 cells around a particle's own.
+// All pairs with gap <= gap_tolerance, sorted by (i, j).
 std::vector<NearPair> near_pairs(std::span<const Vec3> position, std::span<const double> radius,
                                  double gap_tolerance);
 std::vector<NearPair> near_pairs_brute_force(std::span<const Vec3> position, std::span<const double> radius,
