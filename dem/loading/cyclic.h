@@ -27,6 +27,8 @@ class CyclicProtocol final : public LoadingProtocol {
   std::size_t target_ = 0;   // index of the target being loaded to
   bool unloading_ = false;
   bool final_loading_ = false;
+  double branch_peak_ = 0.0;  // Pa, highest stress of the loading branch under way
+  bool branch_failed(const ControlState& s, std::string* reason) const;
 };
 
 }  // namespace rockdem

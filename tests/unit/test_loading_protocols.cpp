@@ -1,0 +1,62 @@
+// Loading protocols as state machines, driven with prescribed stress histories.
+#include <gtest/gtest.h>
+
+#include "loading/cyclic.h"
+#include "loading/monotonic.h"
+
+using namespace rockdem;
+
+namespace {
+StopCriterion stop_at(double strain_limit, double fraction) {
+  StopCriterion s;
+  s.strain_limit = strain_limit;
+  s.post_peak_fraction = fraction;
+  s.min_peak = 1e6;
+  return s;
+}
+}  // namespace
+
+TEST(LoadingProtocols, MonotonicStopsAtStrainLimitOrPostPeakDrop) {
+  MonotonicProtocol m(0.03, stop_at(0.01, 0.8));
+  EXPECT_EQ(m.update({0, 0.005, 50e6, 50e6}).phase, PlatenPhase::Load);
+  EXPECT_DOUBLE_EQ(m.update({0, 0.005, 50e6, 50e6}).speed, 0.03);
+  EXPECT_EQ(m.update({0, 0.006, 39e6, 50e6}).phase, PlatenPhase::Done);  // below 0.8 x peak
+  EXPECT_EQ(m.update({0, 0.010, 50e6, 50e6}).phase, PlatenPhase::Done);  // strain limit
+}
+
+TEST(LoadingProtocols, CyclicUnloadsToHoldingAndIsNotStoppedByItsOwnUnloading) {
+  // Targets 20 and 40 MPa, holding 2 MPa, then to failure. Unloading takes the stress far below 0.8 x peak:
+  // that must not end the test.
+  CyclicProtocol c({20e6, 40e6}, 2e6, {0.03, 0.05, 0.02}, true, stop_at(0.05, 0.8));
+  double peak = 0;
+  auto at = [&](double stress) {
+    peak = std::max(peak, stress);
+    return c.update({0, 0.001, stress, peak});
+  };
+  EXPECT_EQ(at(10e6).phase, PlatenPhase::Load);
+  EXPECT_EQ(at(20e6).phase, PlatenPhase::Unload);  // target reached
+  EXPECT_DOUBLE_EQ(at(10e6).speed, 0.05);
+  EXPECT_EQ(at(3e6).phase, PlatenPhase::Unload);
+  auto r = at(2e6);  // holding stress: reload towards the second target
+  EXPECT_EQ(r.phase, PlatenPhase::Load);
+  EXPECT_EQ(r.cycle, 1);
+  EXPECT_DOUBLE_EQ(r.speed, 0.02);
+  EXPECT_EQ(at(15e6).phase, PlatenPhase::Load);
+  EXPECT_EQ(at(40e6).phase, PlatenPhase::Unload);
+  EXPECT_EQ(at(2e6).phase, PlatenPhase::Load);  // final loading to failure
+  EXPECT_EQ(at(60e6).phase, PlatenPhase::Load);
+  const auto done = at(45e6);  // 45 < 0.8 x 60: the final branch has failed
+  EXPECT_EQ(done.phase, PlatenPhase::Done);
+  EXPECT_FALSE(done.reason.empty());
+}
+
+TEST(LoadingProtocols, CyclicSpecimenFailingBeforeATargetStops) {
+  CyclicProtocol c({100e6}, 2e6, {0.03, 0.03, 0.03}, true, stop_at(0.05, 0.8));
+  EXPECT_EQ(c.update({0, 0.001, 60e6, 60e6}).phase, PlatenPhase::Load);
+  EXPECT_EQ(c.update({0, 0.002, 40e6, 60e6}).phase, PlatenPhase::Done);  // failed at 60 MPa < target
+}
+
+TEST(LoadingProtocols, CyclicTargetsMustIncreaseAboveHolding) {
+  EXPECT_THROW(CyclicProtocol({20e6, 10e6}, 2e6, {1, 1, 1}, true, {}), std::invalid_argument);
+  EXPECT_THROW(CyclicProtocol({1e6}, 2e6, {1, 1, 1}, true, {}), std::invalid_argument);
+}
