@@ -404,6 +404,10 @@ void Simulation::build_contact_csr() {
 // sqrt(m / k_tr) and sqrt(I / k_rot), k_tr = sum (Kn + kn-bar A), k_rot = sum [R^2 (Ks + ks-bar A) +
 // kn-bar I + ks-bar J], over all contact candidates in the neighbour list (conservative), bonds, walls.
 // A particle without any gets the stiffness of one contact with an equal sphere.
+double damping_stability_factor(double zeta) {
+  return zeta > 0.0 ? std::sqrt(1.0 + zeta * zeta) - zeta : 1.0;
+}
+
 void Simulation::update_critical_dt() {
   const std::size_t n = p_.size();
   ktr_.assign(n, 0.0);
@@ -442,7 +446,11 @@ void Simulation::update_critical_dt() {
     dtc = std::min(dtc, std::sqrt(p_.m[k] / ktr_[k]));
     if (rot && krot_[k] > 0.0) dtc = std::min(dtc, std::sqrt(p_.inertia[k] / krot_[k]));
   }
-  dt_crit_ = dtc;
+  // Viscous dashpots lower the stability limit of the explicit (central-difference) scheme: a damped
+  // oscillator is stable for omega dt <= 2 (sqrt(1 + zeta^2) - zeta) (Belytschko, Liu & Moran, "Nonlinear
+  // Finite Elements for Continua and Structures", 2000, sec. 6.3). Seed 001's e = 0.015 gives zeta = 0.80
+  // and a factor 0.48; without it dt = 0.9 x critical diverged (validation/stability).
+  dt_crit_ = dtc * damping_stability_factor(params_.contact.zeta());
 }
 
 // All force kernels in one parallel region: the chunks of the contacts, wall contacts and bonds form

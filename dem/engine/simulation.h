@@ -47,6 +47,10 @@ class BlowUpError : public std::runtime_error {
   std::uint32_t particle_id_;
 };
 
+// sqrt(1 + zeta^2) - zeta: the factor by which a dashpot of damping ratio zeta lowers the explicit
+// scheme's critical time step (1 without damping). Part of Simulation::critical_dt().
+double damping_stability_factor(double zeta);
+
 class Simulation {
  public:
   // Throws std::invalid_argument for bad input (unknown law: the message lists the known ones) and

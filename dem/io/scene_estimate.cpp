@@ -69,7 +69,10 @@ SceneEstimate estimate_scene(const Scene& s) {
   const double neighbours = 12.0;
   const double k_tr = neighbours * (e.contact_kn + kn_bar_area);
   const double k_rot = neighbours * (R * R * (contact_ks + ks_bar_area) + bend + twist);
-  e.critical_dt = std::min(std::sqrt(mass / k_tr), std::sqrt(inertia / k_rot));
+  // The dashpot lowers the explicit scheme's limit by sqrt(1 + zeta^2) - zeta (as the engine does).
+  const double zeta = s.material.resolved_damping_ratio();
+  const double damping = zeta > 0.0 ? std::sqrt(1.0 + zeta * zeta) - zeta : 1.0;
+  e.critical_dt = damping * std::min(std::sqrt(mass / k_tr), std::sqrt(inertia / k_rot));
   e.dt = s.numerics.fixed_dt.value_or(s.numerics.safety_factor * e.critical_dt);
 
   // Travel of the top platen: to the strain limit; cyclic adds unloading and reloading of each cycle,

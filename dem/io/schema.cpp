@@ -339,8 +339,8 @@ std::vector<KeySpec> build_schema() {
   t.push_back(real("output.progress_interval", "s", positive(), 2.0, "wall time between progress reports",
                    [](auto& s) -> auto& { return s.output.progress_interval; }));
   // [numerics]
-  t.push_back(real("numerics.safety_factor", "-", between(0.0, 1.0, true, false), 0.3,
-                   "dt = safety_factor * critical time step (provisional)",
+  t.push_back(real("numerics.safety_factor", "-", between(0.0, 1.0, true, false), 0.6,
+                   "dt = safety_factor * critical time step (which includes the dashpot's reduction)",
                    [](auto& s) -> auto& { return s.numerics.safety_factor; }));
   t.push_back(real_opt("numerics.fixed_dt", "s", positive(),
                        "fixed time step instead of the automatic one; must not exceed the critical step",

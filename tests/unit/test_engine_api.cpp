@@ -120,7 +120,8 @@ TEST(EngineApi, ServoWallReachesTargetForce) {
   const auto top = sim.add_wall(s.box.hi + Vec3(0, 0, 1e-5), -Vec3::UnitZ());
   const double target = 2000.0;  // N
   sim.set_wall_servo(top, target, 2e-5, 0.5);
-  sim.step(20000);
+  // 45 000 steps of 0.5 x critical (the critical step includes the dashpot factor 0.48 for e = 0.015).
+  sim.step(45000);
   double mean = 0.0;
   for (int k = 0; k < 100; ++k) {
     sim.step(10);

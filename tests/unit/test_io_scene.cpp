@@ -201,7 +201,10 @@ TEST(IoEstimate, SimpleCubicCountAndCriticalStepMatchClosedForms) {
   EXPECT_NEAR(e.particles, 1000.0, 1e-9);
   EXPECT_EQ(e.bonds, 0.0);
   const double m = 2000.0 * M_PI * 1e-6 / 6.0, kn = M_PI * 0.01 * 1e9 / 4.0;
-  EXPECT_NEAR(e.critical_dt, std::sqrt(m / (12 * kn)), 1e-12 * e.critical_dt);
+  // The dashpot lowers the explicit limit by sqrt(1 + zeta^2) - zeta (Belytschko et al. 2000, sec. 6.3).
+  const double zeta = s.material.resolved_damping_ratio();
+  const double damping = zeta > 0 ? std::sqrt(1 + zeta * zeta) - zeta : 1.0;
+  EXPECT_NEAR(e.critical_dt, damping * std::sqrt(m / (12 * kn)), 1e-12 * e.critical_dt);
   EXPECT_DOUBLE_EQ(e.dt, 0.5 * e.critical_dt);
   EXPECT_DOUBLE_EQ(e.simulated_time, 0.02 * 0.1 / 0.03);
   EXPECT_FALSE(format_estimate(e).empty());

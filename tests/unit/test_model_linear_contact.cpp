@@ -27,7 +27,8 @@ Collision collide(const ContactParams& c) {
   p.contact = c;
   p.contact.friction = 0.0;
   p.integration.rotation = false;
-  p.integration.safety = 0.01;
+  // A step of 1 % of the undamped critical one (the engine's critical step includes the dashpot factor).
+  p.integration.safety = 0.01 / damping_stability_factor(c.zeta());
   Simulation sim(s, p);
   sim.set_velocity(0, Vec3(1, 0, 0));
   sim.set_velocity(1, Vec3(-1, 0, 0));
