@@ -12,6 +12,7 @@ void add_schema_command(CLI::App& app);
 void add_check_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
 }  // namespace rockdem::app
 
 int main(int argc, char** argv) {
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   rockdem::app::add_check_command(app);
   rockdem::app::add_run_command(app);
   rockdem::app::add_bench_command(app);
+  rockdem::app::add_calibrate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

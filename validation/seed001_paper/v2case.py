@@ -1,0 +1,57 @@
+"""Helpers shared by the V2 validation cases (strength_sampling, seed001_paper, seed000_kaiser, size_study,
+stability): one compared quantity, the result.json of the contract in validation/README.md, and a rockdem run.
+
+A quantity with pass = None is reported, not judged (a prediction the paper gives no tolerance for, or a value
+the paper does not report); the case passes when every judged quantity passes. Imported by the other cases as
+sys.path.insert(0, <validation>/seed001_paper).
+"""
+import json, math, os, subprocess, time
+
+SCHEMA_VERSION = 1
+
+
+def quantity(name, unit, reference, source, measured, tolerance, run_time_s, error_kind="relative", judged=True, ok=None):
+    """error = |measured - reference| (/ |reference| when relative); pass = error <= tolerance, unless `ok` is
+    given (a check that is not a plain distance, e.g. a one-sided bound), or None when not judged."""
+    err = None
+    if measured is not None and reference is not None and math.isfinite(measured):
+        err = abs(measured - reference) if error_kind == "absolute" else (abs(measured - reference) / abs(reference) if reference else None)
+    if not judged:
+        p = None
+    elif ok is not None:
+        p = bool(ok)
+    else:
+        p = err is not None and tolerance is not None and math.isfinite(err) and err <= tolerance
+    return {"name": name, "unit": unit, "reference": reference, "reference_source": source, "measured": measured,
+            "error": err, "error_kind": error_kind, "tolerance": tolerance, "pass": p, "run_time_s": run_time_s}
+
+
+def write_result(out, case, title, mode, t0, figures, quantities, notes, error=None):
+    """Writes OUT/result.json; returns the exit status (1 if a judged quantity failed or the case crashed)."""
+    judged = [q for q in quantities if q["pass"] is not None]
+    ok = error is None and bool(judged) and all(q["pass"] for q in judged)
+    doc = {"schema": SCHEMA_VERSION, "case": case, "title": title, "mode": mode, "run_time_s": time.time() - t0,
+           "figures": figures, "quantities": quantities, "notes": notes, "error": error, "pass": ok}
+    with open(os.path.join(out, "result.json"), "w") as f:
+        json.dump(doc, f, indent=1, default=float)
+    for q in quantities:
+        tag = {True: "pass", False: "FAIL", None: "reported"}[q["pass"]]
+        print(f"  [{tag:8s}] {q['name']}: measured {q['measured']}, reference {q['reference']}, error {q['error']}, tol {q['tolerance']}")
+    print(f"{case}: {'pass' if ok else 'FAIL'} ({sum(1 for q in judged if q['pass'])}/{len(judged)} judged pass, "
+          f"{len(quantities) - len(judged)} reported)")
+    return 0 if ok else 1
+
+
+def rockdem_run(build, scene, out, sets, extra=()):
+    """rockdem run SCENE --out OUT --quiet --threads 1 --set ...; returns (rc, stderr, summary or None, wall s)."""
+    cmd = [os.path.join(str(build), "bin", "rockdem"), "run", scene, "--out", out, "--quiet", "--threads", "1", *extra]
+    for s in sets:
+        cmd += ["--set", s]
+    t0 = time.time()
+    r = subprocess.run(cmd, capture_output=True, text=True, env=dict(os.environ, OMP_WAIT_POLICY="passive"))
+    summ = None
+    p = os.path.join(out, "summary.json")
+    if os.path.exists(p):
+        with open(p) as f:
+            summ = json.load(f)
+    return r.returncode, r.stderr.strip(), summ, time.time() - t0
