@@ -5,7 +5,7 @@ The bond modulus and bond radius multiplier (not given by the paper) are calibra
 `rockdem calibrate` (GSL Nelder-Mead); every other quantity is a prediction, reported with its distance from the
 paper (pass = null: reported, not judged). Quick mode: the reduced specimen the calibration used (50 x 50 x 100 mm,
 D = 7 mm, platen 0.3 m/s), on which E and UCS are judged against the calibration tolerance (3 %). Full mode: the
-calibration is rerun from a neutral start (up to 14 runs of the reduced specimen), then the paper's specimen
+calibration is rerun from a neutral start (up to 30 runs of the reduced specimen), then the paper's specimen
 (100 x 100 x 200 mm, 0.03 m/s) is run with the result; E and UCS of that run are predictions of the transfer.
 """
 import argparse, json, math, os, subprocess, sys, time
@@ -60,7 +60,7 @@ def main():
         spec = os.path.join(a.out, "reduced_genesis", "run.h5")
         cmd = [rdm, "calibrate", ON_FILE, "--target-E", "49.4e9", "--target-ucs", "217.4e6",
                "--params", "bonds.modulus=40e9:3e9:300e9", "--params", "bonds.radius_multiplier=1.3:0.5:2.0",
-               "--max-evals", "14", "--tolerance", str(CAL_TOL), "--threads", "1", "--out", os.path.join(a.out, "calibration"),
+               "--max-evals", "30", "--tolerance", str(CAL_TOL), "--threads", "1", "--out", os.path.join(a.out, "calibration"),
                "--set", f"specimen.file={spec}"] + sum((["--set", x] for x in REDUCED), [])
         tc = time.time()
         r = subprocess.run(cmd, capture_output=True, text=True, env=dict(os.environ, OMP_WAIT_POLICY="passive"))

@@ -1,0 +1,154 @@
+#!/usr/bin/python3
+"""Particle-size study of seed 001 as an ensemble that also runs under MPI (README.md).
+
+D = 6, 6.5, ..., 9 mm, 5 specimens (seeds 1..5) each, on the seed-001 scene with the calibrated micro-parameters
+(../seed001_paper/seed001.toml). Ensemble: the rank and size come from the environment that mpirun sets
+(OMPI_COMM_WORLD_RANK/SIZE for Open MPI, PMI_RANK/SIZE for MPICH and Intel MPI); without them rank 0 of 1.
+Rank r runs the runs i = r, r + size, r + 2 size, ... (in turn), each writing OUT/runs/<name>/summary.json;
+rank 0 then waits for every summary in the shared output folder, gathers them and writes result.json.
+So `mpirun -np N run_case.py ...` and a plain `run_case.py ...` produce the same result.
+"""
+import argparse, json, math, os, subprocess, sys, time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "seed001_paper"))
+from v2case import quantity, write_result  # noqa: E402
+SCENE = os.path.join(os.path.dirname(HERE), "seed001_paper", "seed001.toml")
+PAPER = {"E": 42.5e9, "UCS": 185.5e6, "nu": 0.22}  # 001_*.txt size study, averages over D and samples
+MODES = {
+    # Quick: 2 sizes x 1 seed on a 50 x 50 x 100 mm prism (D / width = 16-18 %, far above the paper's 9 %
+    # threshold, so these numbers are not comparable to the paper: reported only), platen 0.3 m/s as in the
+    # calibration (seed001_paper/README.md).
+    "quick": {"diameters": [0.008, 0.009], "seeds": [1], "sets": ["specimen.length=0.05", "specimen.width=0.05", "specimen.height=0.1",
+                                                           "loading.platen_speed=0.3"]},
+    "full": {"diameters": [0.006, 0.0065, 0.007, 0.0075, 0.008, 0.0085, 0.009], "seeds": [1, 2, 3, 4, 5], "sets": []},
+}
+# Full mode, averages over all 35 runs against the paper's averages: tolerance 20 %. The calibration targets are
+# the paper's single D = 7 mm specimen (E 49.4 GPa, UCS 217.4 MPa), which lies 16-17 % above the paper's own
+# size-study averages; a model calibrated on the first cannot be asked to land closer than that on the second.
+AVG_TOL = 0.20
+
+
+def rank_size():
+    for r, s in (("OMPI_COMM_WORLD_RANK", "OMPI_COMM_WORLD_SIZE"), ("PMI_RANK", "PMI_SIZE")):
+        if r in os.environ and s in os.environ:
+            return int(os.environ[r]), int(os.environ[s])
+    return 0, 1
+
+
+def q(name, unit, ref, src, meas, err, tol, ok, t, kind=None):
+    del err
+    return quantity(name, unit, ref, src, meas, tol, t, error_kind=kind or "relative", judged=ok is not None, ok=ok)
+
+
+def stats(v):
+    v = [x for x in v if x is not None and math.isfinite(x)]
+    if not v:
+        return None, None
+    m = sum(v) / len(v)
+    sd = (sum((x - m) ** 2 for x in v) / (len(v) - 1)) ** 0.5 if len(v) > 1 else 0.0
+    return m, sd
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--mode", choices=["quick", "full"], default="quick")
+    ap.add_argument("--wait", type=float, default=7200.0, help="s rank 0 waits for the other ranks' runs")
+    a = ap.parse_args()
+    rank, size = rank_size()
+    m = MODES[a.mode]
+    runs = [(d, s) for d in m["diameters"] for s in m["seeds"]]
+    t_case = time.time()
+    os.makedirs(os.path.join(a.out, "runs"), exist_ok=True)
+    name = lambda d, s: f"D{d * 1e3:.1f}mm_seed{s}"
+    for i, (d, s) in enumerate(runs):
+        if i % size != rank:
+            continue
+        out = os.path.join(a.out, "runs", name(d, s))
+        cmd = [os.path.join(a.build, "bin", "rockdem"), "run", SCENE, "--out", out, "--quiet", "--threads", "1",
+               "--set", f"specimen.mean_diameter={d}", "--set", f"specimen.seed={s}", "--set", "output.xdmf=false",
+               "--set", "output.figures=false", "--set", "output.snapshot_interval=1.0"]
+        for x in m["sets"]:
+            cmd += ["--set", x]
+        t0 = time.time()
+        r = subprocess.run(cmd, capture_output=True, text=True, env=dict(os.environ, OMP_WAIT_POLICY="passive"))
+        with open(out + ".status.json", "w") as f:  # written last: tells rank 0 this run is finished
+            json.dump({"rc": r.returncode, "wall_s": time.time() - t0, "rank": rank, "stderr": r.stderr[-2000:]}, f)
+        print(f"rank {rank}/{size}: {name(d, s)} rc {r.returncode} in {time.time() - t0:.0f} s", flush=True)
+    if rank != 0:
+        return 0
+    deadline = time.time() + a.wait
+    # A status file counts only if written after this ensemble began (ranks start within seconds of each
+    # other), so that a stale folder from an earlier study is not gathered.
+    fresh = lambda p: os.path.exists(p) and os.path.getmtime(p) >= t_case - 60.0
+    while not all(fresh(os.path.join(a.out, "runs", name(d, s)) + ".status.json") for d, s in runs):
+        if time.time() > deadline:
+            break
+        time.sleep(2.0)
+    quantities, rows, allv = [], [], {"E": [], "UCS": [], "nu": []}
+    for d in m["diameters"]:
+        vals = {"E": [], "UCS": [], "nu": []}
+        twall = 0.0
+        for s in m["seeds"]:
+            base = os.path.join(a.out, "runs", name(d, s))
+            try:
+                if not fresh(base + ".status.json"):
+                    raise OSError("stale or missing")
+                with open(base + ".status.json") as f:
+                    st = json.load(f)
+                with open(os.path.join(base, "summary.json")) as f:
+                    r = json.load(f)["results"]
+            except (OSError, ValueError):
+                quantities.append(q(f"D = {d * 1e3:.1f} mm seed {s}: run finished", "-", 0, "ensemble", None, None, 0, False, 0.0))
+                continue
+            twall += st["wall_s"]
+            vals["E"].append(r["youngs_modulus_Pa"]); vals["UCS"].append(r["ucs_Pa"]); vals["nu"].append(r["poisson_ratio"])
+            if st["rc"] != 0:
+                quantities.append(q(f"D = {d * 1e3:.1f} mm seed {s}: exit status", "-", 0, "ensemble", st["rc"], st["rc"], 0, False, st["wall_s"], "absolute"))
+        for k, unit in (("E", "Pa"), ("UCS", "Pa"), ("nu", "-")):
+            mean, sd = stats(vals[k])
+            allv[k] += [x for x in vals[k] if x is not None]
+            quantities.append(q(f"D = {d * 1e3:.1f} mm: mean {k} (sd {sd if sd is not None else float('nan'):.3g}, n = {len(vals[k])})",
+                                unit, PAPER[k], "001_*.txt size-study average (all D)", mean,
+                                None if mean is None else mean / PAPER[k] - 1, None, None, twall))
+        rows.append((d, {k: stats(vals[k]) for k in vals}))
+    for k, unit in (("E", "Pa"), ("UCS", "Pa"), ("nu", "-")):
+        mean, sd = stats(allv[k])
+        err = None if mean is None else mean / PAPER[k] - 1
+        judged = a.mode == "full"
+        quantities.append(q(f"average {k} over all sizes and seeds (sd {sd if sd is not None else float('nan'):.3g})", unit, PAPER[k],
+                            "001_*.txt size study: E 42.5 GPa, UCS 185.5 MPa, nu 0.22", mean, err,
+                            AVG_TOL if judged else None, (err is not None and abs(err) <= AVG_TOL) if judged else None, time.time() - t_case))
+    figures = plot(a.out, rows)
+    return write_result(a.out, "size_study", "Particle-size study of seed 001 (MPI-capable ensemble)", a.mode, t_case, figures,
+                        quantities,
+                        f"{len(runs)} runs on {size} rank(s); " + ("quick: 2 sizes x 1 seed on a 50 x 50 x 100 mm prism, "
+                        "reported only (pass = null), D / width far above the paper's 9 %" if a.mode == "quick" else
+                        "full: 7 sizes x 5 seeds on the 100 x 100 x 200 mm prism") + "; per-size values are reported, not judged.")
+
+
+def plot(out, rows):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return []
+    fig, axs = plt.subplots(1, 3, figsize=(12, 3.6))
+    for ax, (k, scale, unit) in zip(axs, (("E", 1e9, "GPa"), ("UCS", 1e6, "MPa"), ("nu", 1.0, "-"))):
+        ds = [d * 1e3 for d, st in rows if st[k][0] is not None]
+        ms = [st[k][0] / scale for d, st in rows if st[k][0] is not None]
+        ss = [st[k][1] / scale for d, st in rows if st[k][0] is not None]
+        ax.errorbar(ds, ms, yerr=ss, fmt="o-", capsize=3, label="rockdem (mean, sd)")
+        ax.axhline(PAPER[k] / scale, color="k", ls="--", label="paper average")
+        ax.set_xlabel("D [mm]"); ax.set_ylabel(f"{k} [{unit}]"); ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "size_study.png"), dpi=90)
+    plt.close(fig)
+    return ["size_study.png"]
+
+
+if __name__ == "__main__":
+    sys.exit(main())
