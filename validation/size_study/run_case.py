@@ -88,6 +88,7 @@ def main():
             break
         time.sleep(2.0)
     quantities, rows, allv = [], [], {"E": [], "UCS": [], "nu": []}
+    gathered = 0
     for d in m["diameters"]:
         vals = {"E": [], "UCS": [], "nu": []}
         twall = 0.0
@@ -104,6 +105,7 @@ def main():
                 quantities.append(q(f"D = {d * 1e3:.1f} mm seed {s}: run finished", "-", 0, "ensemble", None, None, 0, False, 0.0))
                 continue
             twall += st["wall_s"]
+            gathered += st["rc"] == 0
             vals["E"].append(r["youngs_modulus_Pa"]); vals["UCS"].append(r["ucs_Pa"]); vals["nu"].append(r["poisson_ratio"])
             if st["rc"] != 0:
                 quantities.append(q(f"D = {d * 1e3:.1f} mm seed {s}: exit status", "-", 0, "ensemble", st["rc"], st["rc"], 0, False, st["wall_s"], "absolute"))
@@ -121,6 +123,9 @@ def main():
         quantities.append(q(f"average {k} over all sizes and seeds (sd {sd if sd is not None else float('nan'):.3g})", unit, PAPER[k],
                             "001_*.txt size study: E 42.5 GPa, UCS 185.5 MPa, nu 0.22", mean, err,
                             AVG_TOL if judged else None, (err is not None and abs(err) <= AVG_TOL) if judged else None, time.time() - t_case))
+    # The ensemble itself (judged in both modes): every run finished with exit 0 and was gathered by rank 0.
+    quantities.insert(0, quantity("runs finished (exit 0) and gathered by rank 0", "runs", len(runs), f"ensemble of {len(runs)} runs on {size} rank(s)",
+                                  gathered, 0, time.time() - t_case, error_kind="absolute"))
     figures = plot(a.out, rows)
     return write_result(a.out, "size_study", "Particle-size study of seed 001 (MPI-capable ensemble)", a.mode, t_case, figures,
                         quantities,
