@@ -76,8 +76,12 @@ def main():
         prev_active = len(prev) > 0 and prev.max() - prev.min() > 0
         fr = k["felicity_ratio"]
         if fr is None:
-            quantities.append(q(f"cycle {c}: felicity ratio (no AE onset found on reload)", "-", 1.0, "Kaiser effect (seed 000)",
-                                None, None, FR_TOL, False, tc))
+            # No onset: the reload reached its target (above the previous maximum) with fewer than 3 events, so AE
+            # stayed quiet past the previous maximum -- the Kaiser effect holds, and FR > (reload max / previous max).
+            rl = serc["stress"][(cyc == c) & (serc["loading"] > 0)]
+            bound = float(rl.max() / k["previous_max_stress_Pa"]) if len(rl) else None
+            quantities.append(q(f"cycle {c}: no AE onset up to the reload's maximum: FR > this bound (one-sided: >= 0.9)", "-", 1.0,
+                                "Kaiser effect (seed 000)", bound, None, FR_TOL, bound is not None and bound >= 1 - FR_TOL, tc, "absolute"))
             continue
         ok = abs(fr - 1) <= FR_TOL if prev_active else fr >= 1 - FR_TOL
         quantities.append(q(f"cycle {c}: felicity ratio" + ("" if prev_active else " (no AE in the previous loading: FR >= 0.9 only)"),
