@@ -33,13 +33,24 @@ def write_result(out, case, title, mode, t0, figures, quantities, notes, error=N
     doc = {"schema": SCHEMA_VERSION, "case": case, "title": title, "mode": mode, "run_time_s": time.time() - t0,
            "figures": figures, "quantities": quantities, "notes": notes, "error": error, "pass": ok}
     with open(os.path.join(out, "result.json"), "w") as f:
-        json.dump(doc, f, indent=1, default=float)
+        json.dump(_strict(doc), f, indent=1, default=float, allow_nan=False)
     for q in quantities:
         tag = {True: "pass", False: "FAIL", None: "reported"}[q["pass"]]
         print(f"  [{tag:8s}] {q['name']}: measured {q['measured']}, reference {q['reference']}, error {q['error']}, tol {q['tolerance']}")
     print(f"{case}: {'pass' if ok else 'FAIL'} ({sum(1 for q in judged if q['pass'])}/{len(judged)} judged pass, "
           f"{len(quantities) - len(judged)} reported)")
     return 0 if ok else 1
+
+
+def _strict(v):
+    """NaN and infinities become null (strict JSON, as validation/report expects)."""
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    if isinstance(v, dict):
+        return {k: _strict(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_strict(x) for x in v]
+    return v
 
 
 def rockdem_run(build, scene, out, sets, extra=()):
