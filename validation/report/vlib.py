@@ -1,0 +1,158 @@
+"""Shared helpers of the validation cases (the contract is in validation/README.md).
+
+A case script does:
+
+    import sys, pathlib; sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "report"))
+    import vlib
+    args = vlib.parse_args("my_case")            # --build DIR --out DIR --mode quick|full
+    res = vlib.Result("my_case", "Title", args)
+    res.add("E", "Pa", reference=..., reference_source="...", measured=..., tolerance=0.005, run_time_s=t)
+    res.figure(fig, "e_vs_time.png")
+    sys.exit(res.finish())                       # writes OUT/result.json, returns 1 if a quantity failed
+
+Only the standard library, numpy and matplotlib (Agg) are used; /usr/bin/python3 runs everything.
+"""
+import argparse
+import json
+import math
+import os
+import pathlib
+import subprocess
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+SCHEMA_VERSION = 1
+
+
+def parse_args(case):
+    p = argparse.ArgumentParser(description=f"validation case {case}")
+    p.add_argument("--build", required=True, help="CMake build directory (holds bin/rockdem, rockfem)")
+    p.add_argument("--out", required=True, help="output directory of this case (result.json, figures)")
+    p.add_argument("--mode", choices=["quick", "full"], default="quick")
+    a = p.parse_args()
+    a.build = pathlib.Path(a.build).resolve()
+    a.out = pathlib.Path(a.out).resolve()
+    a.out.mkdir(parents=True, exist_ok=True)
+    return a
+
+
+def rockdem(build):
+    p = pathlib.Path(build) / "bin" / "rockdem"
+    if not p.exists():
+        raise FileNotFoundError(f"{p} not found: build rockdem first (cmake --build --preset release)")
+    return p
+
+
+def rockfem(build):
+    for cand in (pathlib.Path(build) / "fem_reference" / "rockfem", pathlib.Path(build) / "bin" / "rockfem"):
+        if cand.exists():
+            return cand
+    raise FileNotFoundError(f"rockfem not found under {build}: configure with -DROCKDEM_WITH_FEM=ON")
+
+
+def run(cmd, log=None, env_extra=None, timeout=None):
+    """Runs a command (list), returns its wall time in s; raises with the log tail on failure.
+
+    DEM runs use one thread and the passive OpenMP wait policy (the machine is shared, docs/performance.md).
+    """
+    env = dict(os.environ)
+    env.setdefault("OMP_WAIT_POLICY", "passive")
+    if env_extra:
+        env.update(env_extra)
+    t0 = time.perf_counter()
+    r = subprocess.run([str(c) for c in cmd], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env,
+                       timeout=timeout, text=True)
+    dt = time.perf_counter() - t0
+    if log is not None:
+        pathlib.Path(log).write_text(" ".join(str(c) for c in cmd) + "\n" + r.stdout)
+    if r.returncode != 0:
+        raise RuntimeError(f"command failed ({r.returncode}): {' '.join(str(c) for c in cmd)}\n{r.stdout[-3000:]}")
+    return dt
+
+
+def rel_error(measured, reference):
+    return abs(measured - reference) / abs(reference)
+
+
+class Result:
+    def __init__(self, case, title, args):
+        self.case = case
+        self.title = title
+        self.mode = args.mode
+        self.out = pathlib.Path(args.out)
+        self.t0 = time.perf_counter()
+        self.quantities = []
+        self.figures = []
+        self.notes = []
+        self.error_message = None
+
+    def add(self, name, unit, reference, reference_source, measured, tolerance, run_time_s=None,
+            error_kind="relative", error=None, detail=None):
+        """One compared quantity. error (if not given) = |measured - reference| / |reference|, or the
+        absolute difference for error_kind="absolute"; pass = error <= tolerance (and finite)."""
+        if error is None:
+            if error_kind == "absolute":
+                error = abs(measured - reference)
+            else:
+                error = rel_error(measured, reference)
+        ok = error is not None and math.isfinite(error) and error <= tolerance
+        q = {"name": name, "unit": unit, "reference": reference, "reference_source": reference_source,
+             "measured": measured, "error": error, "error_kind": error_kind, "tolerance": tolerance,
+             "pass": bool(ok), "run_time_s": run_time_s}
+        if detail:
+            q["detail"] = detail
+        self.quantities.append(q)
+        return ok
+
+    def note(self, text):
+        self.notes.append(text)
+
+    def figure(self, fig, name):
+        fig.savefig(self.out / name, dpi=110, bbox_inches="tight")
+        import matplotlib.pyplot as plt
+        plt.close(fig)
+        self.figures.append(name)
+
+    def fail(self, message):
+        """The case could not run to the end (a crash or a missing binary): recorded, and it fails."""
+        self.error_message = message
+
+    def finish(self):
+        all_pass = bool(self.quantities) and all(q["pass"] for q in self.quantities) and not self.error_message
+        doc = {"schema": SCHEMA_VERSION, "case": self.case, "title": self.title, "mode": self.mode,
+               "run_time_s": time.perf_counter() - self.t0, "figures": self.figures,
+               "quantities": self.quantities, "notes": "\n".join(self.notes), "error": self.error_message,
+               "pass": all_pass}
+        (self.out / "result.json").write_text(json.dumps(doc, indent=2, default=_json_default))
+        print(json.dumps({"case": self.case, "pass": all_pass,
+                          "failed": [q["name"] for q in self.quantities if not q["pass"]],
+                          "error": self.error_message}, indent=1))
+        return 0 if all_pass else 1
+
+
+def _json_default(o):
+    try:
+        return float(o)
+    except (TypeError, ValueError):
+        return str(o)
+
+
+def error_vs_time_figure(series, title, ylabel="relative error"):
+    """series: list of (label, run_times, errors, point_labels or None). A log-log figure."""
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for label, t, e, pl in series:
+        e = [max(x, 1e-16) for x in e]
+        ax.loglog(t, e, "o-", label=label)
+        if pl:
+            for ti, ei, s in zip(t, e, pl):
+                ax.annotate(str(s), (ti, ei), textcoords="offset points", xytext=(4, 4), fontsize=7)
+    ax.set_xlabel("run time (s)")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=9)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    return fig
