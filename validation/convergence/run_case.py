@@ -34,17 +34,6 @@ def dem_point(args, name, safety, speed):
     return {"name": name, "safety": safety, "speed": speed, "t": t, "E": r["youngs_modulus_Pa"], "ucs": r["ucs_Pa"]}
 
 
-def main():
-    args = vlib.parse_args("convergence")
-    res = vlib.Result("convergence", "Convergence and cost: time step, platen speed, FEM mesh", args)
-    try:
-        body(args, res)
-    except Exception as e:
-        import traceback
-        res.fail(f"{type(e).__name__}: {e}\n{traceback.format_exc()[-2000:]}")
-    return res.finish()
-
-
 def body(args, res):
     # ---------------- time step: safety factor 0.8, 0.4, 0.2, 0.1 of critical; reference = 0.1
     speed = 0.12 if args.mode == "quick" else 0.06
@@ -109,4 +98,4 @@ def body(args, res):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(vlib.main("convergence", "Convergence and cost: time step, platen speed, FEM mesh", body))

@@ -108,7 +108,7 @@ def measure(folder, interior=0.3, fit_from=0.4):
     least-squares slopes of displacement against position over the particles whose initial height lies within
     +-interior*H0 of the mid-height (away from the platens); the stress is the platen stress of the snapshot
     (mean of top and bottom, over the effective area of the scene). E is the slope of stress on axial strain and
-    nu = -slope of lateral on axial strain, fitted over the snapshots beyond fit_from of the final strain (the
+    nu = slope of lateral expansion on axial shortening, fitted over the snapshots beyond fit_from of the final strain (the
     start-up transient excluded)."""
     with h5py.File(pathlib.Path(folder) / "run.h5", "r", swmr=True) as f:
         pos = f["snapshots/position"][()]
@@ -133,8 +133,8 @@ def measure(folder, interior=0.3, fit_from=0.4):
     ez, ex, ey, sig = map(np.asarray, (ez, ex, ey, sig))
     use = ez >= fit_from * ez.max()
     E = np.polyfit(ez[use], sig[use], 1)[0]
-    nu_x = -np.polyfit(ez[use], ex[use], 1)[0]
-    nu_y = -np.polyfit(ez[use], ey[use], 1)[0]
+    nu_x = np.polyfit(ez[use], ex[use], 1)[0]
+    nu_y = np.polyfit(ez[use], ey[use], 1)[0]
     names = series.dtype.names
     ks = series["kinetic_to_strain"] if "kinetic_to_strain" in names else None
     t_end = series["time"][-1]

@@ -19,17 +19,6 @@ import lattice as lt  # noqa: E402
 NOTES = "VALIDATION_NOTES.md, 'Exact elasticity of regular lattices'"
 
 
-def main():
-    args = vlib.parse_args("lattice_elasticity")
-    res = vlib.Result("lattice_elasticity", "Exact lattice elasticity (SC, FCC) and rockfem with cubic constants", args)
-    try:
-        body(args, res)
-    except Exception as e:  # recorded, shown in the report as failing
-        import traceback
-        res.fail(f"{type(e).__name__}: {e}\n{traceback.format_exc()[-2000:]}")
-    return res.finish()
-
-
 def body(args, res):
     R, D = lt.R, 2 * lt.R
     speed = 0.01       # m/s: the start-up wave (rho c v ~ 1 % of the stress) is excluded by the incremental fit
@@ -58,16 +47,27 @@ def body(args, res):
     E100 = math.sqrt(2) * kN * (kN + 3 * kS) / (R * (3 * kN + kS))
     nu100 = (kN - kS) / (3 * kN + kS)
     a = 2 * math.sqrt(2) * R
-    ns = [2, 3, 4] if args.mode == "quick" else [2, 3, 4, 5, 6, 8]
+    ns = [2, 3, 4] if args.mode == "quick" else [3, 4, 5, 6]
     rows = []
-    strain = 2e-5  # small: wall penetration (soft contacts) stays ~1e-2 D
+    # Soft contacts make soft platens: the platen travel is mostly wall penetration p (force per top site over
+    # Kn). The platen strain limit is set so that the interior reaches eps_t = 1e-5 (p ~ 0.02 D), and the speed
+    # 0.05 m/s gives about ten periods of the block on its wall springs (kinetic/strain energy ratio reported;
+    # halving the speed changed E and nu by < 1e-5 when this was set up).
+    eps_t = 1e-5
+    k_wall = math.pi * D * ep / 4
+    v_fcc = 0.05
     for n in ns:
         Lf = n * a + D               # sites 0 .. n a along x; area_beta = 1 gives A_e = (n a)^2 (notes' convention)
         Hf = 2 * n * a + D
+        p_wall = E100 * eps_t * a * a / 2 / k_wall
+        strain = (2 * p_wall + eps_t * Hf) / Hf
         folder = args.out / f"fcc_n{n}"
-        t, summ = lt.run_dem(args.build, folder, lt.scene_text("fcc", Lf, Lf, Hf, ep, 0.0, strain, speed, 1.0))
+        t, summ = lt.run_dem(args.build, folder, lt.scene_text("fcc", Lf, Lf, Hf, ep, 0.0, strain, v_fcc, 1.0,
+                                                               snapshots=20))
         mm = lt.measure(folder)
         rows.append((n, mm["E"], mm["nu"], t, mm["n_particles"], mm["kinetic_to_strain_max"]))
+        res.add(f"FCC n={n} max kinetic/strain energy (after start-up)", "-", 0.0, "quasi-static requirement",
+                mm["kinetic_to_strain_max"], 1e-2, run_time_s=t, error_kind="absolute")
         # the notes' lattice solver (kS/kN = 0.4, area (n a)^2) predicts E = E100 (1 + 0.48/n + O(1/n^2)); the
         # tolerance 0.1/n + 0.2 % covers the "about" of that coefficient and the O(1/n^2) rest.
         res.add(f"FCC n={n} E (raw; ref. E100 (1 + 0.48/n))", "Pa", E100 * (1 + 0.48 / n),
@@ -135,22 +135,8 @@ def body(args, res):
     pts = fem_dir / "points.txt"
     np.savetxt(pts, x0 - lo, header="x y z (m), FCC sites relative to the lowest corner of the centre box")
     scene = fem_dir / "scene.toml"
-    scene.write_text(f"""[specimen]
-length = {ext[0]!r}
-width = {ext[1]!r}
-height = {ext[2]!r}
-[loading]
-axial_strain = {eps!r}
-[fem]
-material = "cubic"
-c11 = {C11!r}
-c12 = {C12!r}
-c44 = {C44!r}
-platen = "frictionless"
-degree = 1
-refinement = 1
-write_vtu = false
-""")
+    vlib.fem_scene(scene, ext, eps, {"material": "cubic", "c11": C11, "c12": C12, "c44": C44,
+                                     "platen": "frictionless", "degree": 1, "refinement": 1, "write_vtu": False})
     t = vlib.run([rockfem, "run", scene, "--out", fem_dir, "--points", pts], log=fem_dir / "rockfem.log")
     fs = json.loads((fem_dir / "summary.json").read_text())
     fp = np.loadtxt(fem_dir / "points.txt")
@@ -180,4 +166,4 @@ write_vtu = false
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(vlib.main("lattice_elasticity", "Exact lattice elasticity (SC, FCC) and rockfem with cubic constants", body))

@@ -48,17 +48,6 @@ def run(args, name, overrides):
 
 
 
-def main():
-    args = vlib.parse_args("random_packing_fem")
-    res = vlib.Result("random_packing_fem", "Random dense packing elastic stage vs rockfem (bonded platens)", args)
-    try:
-        body(args, res)
-    except Exception as e:
-        import traceback
-        res.fail(f"{type(e).__name__}: {e}\n{traceback.format_exc()[-2000:]}")
-    return res.finish()
-
-
 def body(args, res):
     rockfem = vlib.rockfem(args.build)
     if args.mode == "quick":
@@ -93,22 +82,9 @@ def body(args, res):
         pts[:, :2] = np.clip(pts[:, :2], 0, L)
         pts[:, 2] = np.clip(pts[:, 2], 0, H)
         np.savetxt(fdir / "points.txt", pts)
-        (fdir / "scene.toml").write_text(f"""[specimen]
-length = {L!r}
-width = {L!r}
-height = {H!r}
-[loading]
-axial_strain = {eps_end!r}
-[fem]
-material = "isotropic"
-youngs_modulus = {E0!r}
-poisson_ratio = {nu0!r}
-platen = "bonded"
-degree = 1
-refinement = 3
-grading = 2.0
-write_vtu = false
-""")
+        vlib.fem_scene(fdir / "scene.toml", (L, L, H), eps_end,
+                       {"material": "isotropic", "youngs_modulus": E0, "poisson_ratio": nu0, "platen": "bonded",
+                        "degree": 1, "refinement": 3, "grading": 2.0, "write_vtu": False})
         tf = vlib.run([rockfem, "run", fdir / "scene.toml", "--out", fdir, "--points", fdir / "points.txt"],
                       log=fdir / "rockfem.log")
         fs = json.loads((fdir / "summary.json").read_text())
@@ -182,4 +158,4 @@ write_vtu = false
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(vlib.main("random_packing_fem", "Random dense packing elastic stage vs rockfem (bonded platens)", body))

@@ -156,3 +156,25 @@ def error_vs_time_figure(series, title, ylabel="relative error"):
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
     return fig
+
+
+def main(case, title, body):
+    """The common main of a run_case.py: parse the arguments, run body(args, res), record a crash as a failure
+    (shown in the report), write result.json and return the exit status."""
+    args = parse_args(case)
+    res = Result(case, title, args)
+    try:
+        body(args, res)
+    except Exception as e:  # noqa: BLE001 - recorded, shown in the report as failing
+        import traceback
+        res.fail(f"{type(e).__name__}: {e}\n{traceback.format_exc()[-2000:]}")
+    return res.finish()
+
+
+def fem_scene(path, size, strain, fem):
+    """Writes a rockfem scene: size (L, B, H) in m, axial strain, and the [fem] keys of the dict fem."""
+    def val(v):
+        return f'"{v}"' if isinstance(v, str) else ("true" if v is True else "false" if v is False else repr(v))
+    lines = ["[specimen]", f"length = {size[0]!r}", f"width = {size[1]!r}", f"height = {size[2]!r}", "[loading]",
+             f"axial_strain = {strain!r}", "[fem]"] + [f"{k} = {val(v)}" for k, v in fem.items()]
+    pathlib.Path(path).write_text("\n".join(lines) + "\n")
