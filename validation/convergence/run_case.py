@@ -31,7 +31,11 @@ def dem_point(args, name, safety, speed):
     folder = args.out / name
     t, s = lt.run_dem(args.build, folder, specimen_scene(args, safety, speed))
     r = s["results"]
-    return {"name": name, "safety": safety, "speed": speed, "t": t, "E": r["youngs_modulus_Pa"], "ucs": r["ucs_Pa"]}
+    nan = float("nan")
+    return {"name": name, "safety": safety, "speed": speed, "t": t,
+            "E": nan if r["youngs_modulus_Pa"] is None else r["youngs_modulus_Pa"],
+            "ucs": nan if r["ucs_Pa"] is None else r["ucs_Pa"],
+            "closure": abs(s["energy"]["closure_error"]), "dt": s["run"]["dt_s"], "dt_crit": s["run"]["critical_dt_s"]}
 
 
 def body(args, res):
@@ -39,6 +43,12 @@ def body(args, res):
     speed = 0.12 if args.mode == "quick" else 0.06
     runs = [dem_point(args, f"dt_{s}", s, speed) for s in (0.8, 0.4, 0.2, 0.1)]
     ref = runs[-1]
+    for r in runs:
+        # energy closure |W_boundary - stored - dissipated| / W_boundary (rockdem summary): a stable explicit run keeps
+        # it at the per-cent level or below (docs/architecture.md energy bookkeeping); 5 % allows the breakage phase
+        res.add(f"time step {r['safety']} x critical: energy closure error", "-", 0.0, "energy balance (summary.json)",
+                r["closure"], 0.05, run_time_s=r["t"], error_kind="absolute",
+                detail={"dt_s": r["dt"], "critical_dt_s": r["dt_crit"]})
     for q, unit in (("E", "Pa"), ("ucs", "Pa")):
         for r in runs[:-1]:
             # the integrator is second order in dt but the bond-breaking sequence is chaotic: UCS of one specimen
@@ -47,7 +57,8 @@ def body(args, res):
             res.add(f"time step {r['safety']} x critical: {q} vs 0.1 x critical", unit, ref[q],
                     "same run at dt = 0.1 dt_crit", r[q], tol, run_time_s=r["t"])
     fig = vlib.error_vs_time_figure(
-        [(q, [r["t"] for r in runs[:-1]], [vlib.rel_error(r[q], ref[q]) for r in runs[:-1]],
+        [(q, [r["t"] for r in runs[:-1]], [min(vlib.rel_error(r[q], ref[q]), 10.0) if r[q] == r[q] else 10.0
+                                            for r in runs[:-1]],
           [f"{r['safety']}" for r in runs[:-1]]) for q in ("E", "ucs")],
         "time step (labels: fraction of critical); reference 0.1")
     res.figure(fig, "timestep_error_vs_time.png")
