@@ -60,7 +60,7 @@ def body(args, res):
         [(q, [r["t"] for r in runs[:-1]], [min(vlib.rel_error(r[q], ref[q]), 10.0) if r[q] == r[q] else 10.0
                                             for r in runs[:-1]],
           [f"{r['safety']}" for r in runs[:-1]]) for q in ("E", "ucs")],
-        "time step (labels: fraction of critical); reference 0.1")
+        "time step (labels: fraction of critical); reference 0.1; a failed run is drawn at 10")
     res.figure(fig, "timestep_error_vs_time.png")
 
     # ---------------- platen speed: halve until E and UCS change by < tolerance (VALIDATION_NOTES)

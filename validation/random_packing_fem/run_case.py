@@ -130,6 +130,10 @@ def body(args, res):
                 bulge_err, 0.25, error_kind="absolute", run_time_s=ttot)
         res.add(f"{tag}: particle displacement RMS relative error", "-", 0.0, "rockfem bonded at particle centres",
                 rms, 0.10, error_kind="absolute", run_time_s=ttot)
+        # the confound of README.md: friction 0 (step 1) also drops the contact shear springs, so the material of
+        # step 1 is not that of step 3; their interior moduli should agree to the 5 % of a continuum comparison
+        res.add(f"{tag}: interior E of the mu=0.5 run vs E0 (mu=0)", "Pa", E0, "frictionless DEM interior (step 1)",
+                m1["E"] * area_e / (L * L), 0.05, run_time_s=t1)
         res.note(f"{tag}: E0 = {E0:.4e} Pa, nu0 = {nu0:.4f} (frictionless DEM interior); DEM mu=0.5 interior E = "
                  f"{m1['E'] * area_e / L**2:.4e}, nu = {m1['nu']:.4f}; apparent E DEM = {Eapp:.4e}, FEM = "
                  f"{fs['apparent_modulus_Pa']:.4e}; DEM run times {t0:.1f} + {t1:.1f} s, FEM {tf:.1f} s")
