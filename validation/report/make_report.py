@@ -20,6 +20,8 @@ import time
 
 HERE = pathlib.Path(__file__).resolve().parent
 VALIDATION = HERE.parent
+sys.path.insert(0, str(HERE))
+import vlib  # noqa: E402
 
 
 def case_dirs():
@@ -98,7 +100,7 @@ def main():
 
     report["pass"] = all(c.get("pass") for c in report["cases"]) and bool(report["cases"])
     report["total_run_time_s"] = sum(c.get("run_time_s") or 0 for c in report["cases"])
-    (out / "report.json").write_text(json.dumps(report, indent=2))
+    (out / "report.json").write_text(json.dumps(vlib.clean_json(report), indent=2, allow_nan=False))
     (out / "report.html").write_text(render(report))
     n_fail = sum(1 for c in report["cases"] if not c.get("pass"))
     print(f"[make_report] {len(report['cases'])} cases, {n_fail} failing; wrote {out/'report.html'}")

@@ -126,11 +126,22 @@ class Result:
                "run_time_s": time.perf_counter() - self.t0, "figures": self.figures,
                "quantities": self.quantities, "notes": "\n".join(self.notes), "error": self.error_message,
                "pass": all_pass}
-        (self.out / "result.json").write_text(json.dumps(doc, indent=2, default=_json_default))
+        (self.out / "result.json").write_text(json.dumps(clean_json(doc), indent=2, default=_json_default))
         print(json.dumps({"case": self.case, "pass": all_pass,
                           "failed": [q["name"] for q in self.quantities if not q["pass"]],
                           "error": self.error_message}, indent=1))
         return 0 if all_pass else 1
+
+
+def clean_json(o):
+    """NaN and infinities become null, so that result.json is strict JSON (browsers, jq)."""
+    if isinstance(o, float) and not math.isfinite(o):
+        return None
+    if isinstance(o, dict):
+        return {k: clean_json(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [clean_json(v) for v in o]
+    return o
 
 
 def _json_default(o):
