@@ -23,6 +23,8 @@ endif()
 add_test(NAME cli.version COMMAND rockdem --version)
 set_tests_properties(cli.version PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "rockdem [0-9]+\\.[0-9]+\\.[0-9]+")
 
+add_subdirectory(robustness)
+
 if(ROCKDEM_WITH_FEM AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem/CMakeLists.txt)
   add_subdirectory(fem)
 endif()

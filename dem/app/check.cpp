@@ -35,7 +35,8 @@ void add_check_command(CLI::App& app) {
       const double machine = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
       fmt::print("  {:<28} {:.1f} GiB{}\n", "machine memory", machine / (1024.0 * 1024.0 * 1024.0),
                  e.memory_bytes > 0.5 * machine ? "  -- the estimate exceeds half of it" : "");
-      fmt::print("  run time: measured by the engine (rockdem bench gives particle-steps per second)\n");
+      if (const std::string why = resource_problem(e); !why.empty())
+        fmt::print("  -- beyond this machine: {} (rockdem run refuses it without --force)\n", why);
       if (opt->resolved) fmt::print("\n{}", s.resolved_toml());
     } catch (const SceneError& e) {
       fmt::print(stderr, "rockdem: {}\n", e.format());

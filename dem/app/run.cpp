@@ -1,5 +1,7 @@
-// rockdem run SCENE [--out DIR] [--set key=value ...] [--threads N]: the compression experiment.
-// Exit status: 0 done, 1 the run stopped on an error (what was recorded is kept), 2 bad input.
+// rockdem run SCENE [--out DIR] [--set key=value ...] [--threads N] [--force]: the compression experiment.
+// rockdem run --resume DIR [--threads N]: continue a killed run from DIR/checkpoint.bin.
+// Exit status: 0 done, 1 the run stopped on an error (what was recorded is kept), 2 bad input (nothing
+// written), including a scene estimated beyond the resource limits without --force.
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
@@ -15,6 +17,7 @@
 
 #include "engine/simulation.h"
 #include "io/scene.h"
+#include "io/scene_estimate.h"
 #include "loading/compression_test.h"
 
 #ifndef ROCKDEM_PLOT_SCRIPT
@@ -59,25 +62,64 @@ void print_results(const Summary& s) {
 
 void add_run_command(CLI::App& app) {
   struct Options {
-    std::string scene, out;
+    std::string scene, out, resume;
     std::vector<std::string> overrides;
     int threads = -1;
-    bool quiet = false;
+    bool quiet = false, force = false;
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("run", "Run a compression experiment and write its results");
-  cmd->add_option("scene", opt->scene, "scene file (TOML)")->required();
+  auto* scene_opt = cmd->add_option("scene", opt->scene, "scene file (TOML)");
+  auto* resume_opt = cmd->add_option("--resume", opt->resume, "continue the killed run in this folder (its checkpoint.bin)");
+  scene_opt->excludes(resume_opt);
+  cmd->add_flag("--force", opt->force, "run even when the estimated memory or run time exceeds the limits");
   cmd->add_option("--out", opt->out, "output folder (default: the scene's output.directory)");
   cmd->add_option("--set", opt->overrides, "override a key: --set dotted.key=value (repeatable)")->allow_extra_args(false);
   cmd->add_option("--threads", opt->threads, "OpenMP threads (default: the scene's numerics.threads)")->check(CLI::Range(0, 1024));
   cmd->add_flag("--quiet", opt->quiet, "no progress output");
   cmd->callback([opt] {
+    const bool resuming = !opt->resume.empty();
+    if (!resuming && opt->scene.empty()) {
+      fmt::print(stderr, "rockdem: run needs a scene file (or --resume DIR)\n");
+      throw CLI::RuntimeError(2);
+    }
+    if (resuming && (!opt->out.empty() || !opt->overrides.empty())) {
+      fmt::print(stderr, "rockdem: --resume takes the scene, overrides and folder of the checkpoint; drop --out/--set\n");
+      throw CLI::RuntimeError(2);
+    }
+    ResumeInfo info;
+    if (resuming) {
+      try {
+        info = read_resume_info(opt->resume);
+      } catch (const std::exception& e) {
+        fmt::print(stderr, "rockdem: cannot resume '{}': {}\n", opt->resume, e.what());
+        throw CLI::RuntimeError(2);
+      }
+      opt->scene = info.scene_path;
+      opt->overrides = info.overrides;
+      opt->out = opt->resume;
+      if (opt->threads < 0) opt->threads = info.threads;
+    }
     Scene scene;
     try {
       scene = load_scene(opt->scene, opt->overrides);
     } catch (const SceneError& e) {
       fmt::print(stderr, "rockdem: {}\n", e.format());
       throw CLI::RuntimeError(2);
+    }
+    if (resuming && scene.text != info.scene_text) {
+      fmt::print(stderr, "rockdem: cannot resume '{}': the scene file '{}' changed since the run started\n", opt->resume,
+                 scene.path);
+      throw CLI::RuntimeError(2);
+    }
+    // Resource limits, before anything is written.
+    const SceneEstimate estimate = estimate_scene(scene);
+    if (const std::string why = resource_problem(estimate); !why.empty()) {
+      if (!opt->force) {
+        fmt::print(stderr, "rockdem: {}: {} (rockdem check shows the estimate; --force runs it anyway)\n", scene.path, why);
+        throw CLI::RuntimeError(2);
+      }
+      fmt::print(stderr, "rockdem: {}: {}; running anyway (--force)\n", scene.path, why);
     }
     const std::string out = opt->out.empty() ? scene.output.directory : opt->out;
     if (!out.empty()) {
@@ -90,6 +132,8 @@ void add_run_command(CLI::App& app) {
     ro.out_dir = out;
     ro.threads = opt->threads;
     ro.log = opt->quiet ? nullptr : stdout;
+    ro.resume = resuming;
+    ro.overrides = opt->overrides;
     RunResult r;
     try {
       r = run_compression_test(scene, ro);
@@ -98,6 +142,10 @@ void add_run_command(CLI::App& app) {
       throw CLI::RuntimeError(2);
     } catch (const std::invalid_argument& e) {
       fmt::print(stderr, "rockdem: {}: {}\n", scene.path, e.what());
+      throw CLI::RuntimeError(2);
+    } catch (const std::runtime_error& e) {
+      if (!resuming) throw;
+      fmt::print(stderr, "rockdem: cannot resume '{}': {}\n", opt->resume, e.what());
       throw CLI::RuntimeError(2);
     }
     if (!opt->quiet) print_results(r.summary);

@@ -149,6 +149,7 @@ struct OutputParams {
   double snapshot_interval = 2.0e-3;  // s of simulated time between snapshots
   double flush_interval = 30.0;       // s of wall time between HDF5 flushes
   double progress_interval = 2.0;     // s of wall time between progress lines (not on a terminal)
+  double checkpoint_interval = 600.0; // s of wall time between checkpoints (0: none); rockdem run --resume
 };
 
 struct NumericsParams {

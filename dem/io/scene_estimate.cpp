@@ -90,6 +90,23 @@ SceneEstimate estimate_scene(const Scene& s) {
   return e;
 }
 
+double estimated_run_seconds(const SceneEstimate& e) {
+  return e.particles * e.steps / kParticleStepsPerSecondOneThread;
+}
+
+std::string resource_problem(const SceneEstimate& e) {
+  constexpr double GiB = 1024.0 * 1024.0 * 1024.0;
+  std::string why;
+  if (e.memory_bytes > kMemoryLimitBytes)
+    why = fmt::format("estimated memory {:.1f} GiB exceeds the limit of {:.0f} GiB", e.memory_bytes / GiB,
+                      kMemoryLimitBytes / GiB);
+  const double t = estimated_run_seconds(e);
+  if (t > kRunTimeLimitSeconds)
+    why += fmt::format("{}estimated run time {:.1f} h (one thread) exceeds the limit of {:.0f} h", why.empty() ? "" : "; ",
+                       t / 3600.0, kRunTimeLimitSeconds / 3600.0);
+  return why;
+}
+
 std::string format_estimate(const SceneEstimate& e) {
   std::string out;
   out += fmt::format("  {:<28} {:.4f}\n", "porosity", e.porosity);
@@ -102,6 +119,8 @@ std::string format_estimate(const SceneEstimate& e) {
   out += fmt::format("  {:<28} {:.4g} s\n", "simulated time (at most)", e.simulated_time);
   out += fmt::format("  {:<28} {:.4g}\n", "steps (at most)", e.steps);
   out += fmt::format("  {:<28} {:.1f} MiB\n", "memory (rough)", e.memory_bytes / (1024.0 * 1024.0));
+  out += fmt::format("  {:<28} {:.3g} s ({:.3g} h, one thread at {:.2g} particle-steps/s)\n", "run time (rough)",
+                     estimated_run_seconds(e), estimated_run_seconds(e) / 3600.0, kParticleStepsPerSecondOneThread);
   return out;
 }
 

@@ -24,6 +24,18 @@ struct SceneEstimate {
 };
 
 SceneEstimate estimate_scene(const Scene& s);
+
+// Run time from the engine's throughput on one thread (docs/performance.md, "Run-time estimate": measured
+// with `rockdem bench --threads 1` on the 2-core development machine). A rough figure: the bonded
+// specimen's contact count and the platen loading change it by a factor of order one.
+constexpr double kParticleStepsPerSecondOneThread = 4.0e6;
+double estimated_run_seconds(const SceneEstimate& e);
+
+// Limits above which `rockdem run` refuses a scene unless --force is given.
+constexpr double kMemoryLimitBytes = 20.0 * 1024.0 * 1024.0 * 1024.0;  // 20 GiB
+constexpr double kRunTimeLimitSeconds = 48.0 * 3600.0;                 // 48 h
+// Empty when the estimate is within the limits; otherwise one line naming what exceeds which limit.
+std::string resource_problem(const SceneEstimate& e);
 // The estimate as aligned "name: value" lines for `rockdem check`.
 std::string format_estimate(const SceneEstimate& e);
 

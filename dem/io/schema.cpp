@@ -336,6 +336,9 @@ std::vector<KeySpec> build_schema() {
   t.push_back(real("output.flush_interval", "s", positive(), 30.0,
                    "wall time between HDF5 flushes (the file is readable up to the last one after a crash)",
                    [](auto& s) -> auto& { return s.output.flush_interval; }));
+  t.push_back(real("output.checkpoint_interval", "s", nonnegative(), 600.0,
+                   "wall time between checkpoints for `rockdem run --resume` (0: none)",
+                   [](auto& s) -> auto& { return s.output.checkpoint_interval; }));
   t.push_back(real("output.progress_interval", "s", positive(), 2.0, "wall time between progress reports",
                    [](auto& s) -> auto& { return s.output.progress_interval; }));
   // [numerics]

@@ -5,13 +5,19 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <type_traits>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
 
 #include "engine/simulation.h"
+#include "io/atomic_file.h"
 #include "io/progress.h"
 #include "io/run_writer.h"
 #include "io/scene.h"
@@ -88,6 +94,106 @@ std::optional<double> slope(const std::vector<double>& x, const std::vector<doub
   return sxy / sxx;
 }
 
+// Checkpoint file (OUT/checkpoint.bin): a flat little-endian byte stream, written atomically.
+constexpr char kCheckpointMagic[8] = {'R', 'D', 'M', 'R', 'U', 'N', '0', '1'};
+const char* const kCheckpointName = "checkpoint.bin";
+
+class ByteWriter {
+ public:
+  template <class T>
+  void value(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const auto* p = reinterpret_cast<const char*>(&v);
+    bytes_.append(p, sizeof(T));
+  }
+  template <class T>
+  void vec(const std::vector<T>& v) {
+    value<std::uint64_t>(v.size());
+    if (!v.empty()) bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+  void str(const std::string& v) {
+    value<std::uint64_t>(v.size());
+    bytes_.append(v);
+  }
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+class ByteReader {
+ public:
+  ByteReader(const std::string& bytes, std::string where) : b_(bytes), where_(std::move(where)) {}
+  template <class T>
+  void value(T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    need(sizeof(T));
+    std::memcpy(&v, b_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+  }
+  template <class T>
+  void vec(std::vector<T>& v) {
+    std::uint64_t n = 0;
+    value(n);
+    if (n > (b_.size() - pos_) / sizeof(T)) fail();
+    v.resize(n);
+    if (n) std::memcpy(v.data(), b_.data() + pos_, n * sizeof(T));
+    pos_ += n * sizeof(T);
+  }
+  void str(std::string& v) {
+    std::uint64_t n = 0;
+    value(n);
+    need(n);
+    v.assign(b_.data() + pos_, n);
+    pos_ += n;
+  }
+  bool done() const { return pos_ == b_.size(); }
+
+ private:
+  void need(std::size_t n) const {
+    if (n > b_.size() - pos_) fail();
+  }
+  [[noreturn]] void fail() const { throw std::runtime_error(fmt::format("checkpoint '{}' is truncated or corrupt", where_)); }
+  const std::string& b_;
+  std::size_t pos_ = 0;
+  std::string where_;
+};
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("no checkpoint '{}' (was the run started with an output folder?)", path));
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The header shared by the checkpoint writer and read_resume_info.
+void write_header(ByteWriter& w, const ResumeInfo& info) {
+  for (char c : kCheckpointMagic) w.value(c);
+  w.str(info.scene_path);
+  w.value<std::uint64_t>(info.overrides.size());
+  for (const auto& o : info.overrides) w.str(o);
+  w.str(info.scene_text);
+  w.value(info.threads);
+  w.value(info.step);
+}
+
+ResumeInfo read_header(ByteReader& r, const std::string& path) {
+  char magic[8];
+  for (char& c : magic) r.value(c);
+  if (std::memcmp(magic, kCheckpointMagic, 8) != 0)
+    throw std::runtime_error(fmt::format("'{}' is not a rockdem run checkpoint", path));
+  ResumeInfo info;
+  r.str(info.scene_path);
+  std::uint64_t n = 0;
+  r.value(n);
+  if (n > 1u << 20) throw std::runtime_error(fmt::format("checkpoint '{}' is corrupt", path));
+  info.overrides.resize(n);
+  for (auto& o : info.overrides) r.str(o);
+  r.str(info.scene_text);
+  r.value(info.threads);
+  r.value(info.step);
+  return info;
+}
+
 class CompressionTest {
  public:
   CompressionTest(const Scene& scene, const RunOptions& opt) : s_(scene), opt_(opt) {}
@@ -102,6 +208,10 @@ class CompressionTest {
   void record_events(double t_prev, double strain_prev, double stress_prev);
   void snapshot();
   void summarise(RunResult& r);
+  void write_checkpoint();
+  void resume();
+  void rebuild_file(const std::string& old_path, std::size_t series_rows, std::size_t event_rows,
+                    std::size_t snapshots);
 
   const Scene& s_;
   RunOptions opt_;
@@ -129,6 +239,9 @@ class CompressionTest {
   Clock::time_point last_flush_;
   std::string stop_reason_;
   bool writer_enabled_ = true;
+  Clock::time_point last_checkpoint_;
+  int threads_ = 0;
+  std::int64_t resumes_ = 0;
 };
 
 void CompressionTest::setup() {
@@ -137,8 +250,8 @@ void CompressionTest::setup() {
   genesis_s_ = seconds_since(t0);
   if (specimen_.provenance.code_version.empty())
     specimen_.provenance.code_version = fmt::format("rockdem {} ({})", kVersion, kGitRevision);
-  const int threads = opt_.threads >= 0 ? opt_.threads : s_.numerics.threads;
-  sim_ = std::make_unique<Simulation>(specimen_, simulation_params(s_, threads));
+  threads_ = opt_.threads >= 0 ? opt_.threads : s_.numerics.threads;
+  sim_ = std::make_unique<Simulation>(specimen_, simulation_params(s_, threads_));
 
   // Platens touch the outermost particles: the bottom one fixed, the top one driven by the protocol.
   double zlo = INFINITY, zhi = -INFINITY;
@@ -164,6 +277,13 @@ void CompressionTest::setup() {
   bond_state_.assign(specimen_.bonds.size(), 0);
 
   if (s_.output.hdf5 && writer_enabled_) {
+    // Resuming: the killed file is kept aside as the source of the checkpointed rows (a resume that is
+    // itself killed while rebuilding finds it there again).
+    const std::string h5 = out_ + "/run.h5", aside = out_ + "/run.h5.killed";
+    if (opt_.resume && !std::filesystem::exists(aside)) {
+      if (!std::filesystem::exists(h5)) throw std::runtime_error(fmt::format("cannot resume: '{}' is missing", h5));
+      std::filesystem::rename(h5, aside);
+    }
     RunLayout layout;
     layout.series_columns = kSeriesColumns;
     layout.event_columns = event_columns();
@@ -281,9 +401,15 @@ RunResult CompressionTest::run() {
   ProgressReporter progress(opt_.log ? opt_.log : stderr, s_.output.progress_interval);
   const bool show_progress = opt_.log != nullptr;
   PlatenCommand cmd;
-  record_row(cmd);
-  snapshot();
-  next_snapshot_ = s_.output.snapshot_interval;
+  if (opt_.resume) {
+    resume();
+  } else {
+    record_row(cmd);
+    snapshot();
+    next_snapshot_ = s_.output.snapshot_interval;
+  }
+  last_checkpoint_ = Clock::now();
+  const double loop_before = loop_s_;
   const auto t0 = Clock::now();
   r.completed = true;
   while (true) {
@@ -322,19 +448,171 @@ RunResult CompressionTest::run() {
       writer_->flush();
       last_flush_ = Clock::now();
     }
+    if (writer_ && s_.output.checkpoint_interval > 0 && seconds_since(last_checkpoint_) > s_.output.checkpoint_interval) {
+      loop_s_ = loop_before + seconds_since(t0);
+      write_checkpoint();
+      last_checkpoint_ = Clock::now();
+    }
     if (show_progress)
       progress.update({sim_->step_count(), state_.time, state_.strain, state_.stress,
                        static_cast<std::int64_t>(events_.size()), std::min(1.0, state_.strain / s_.loading.strain_limit)});
   }
-  loop_s_ = seconds_since(t0);
+  loop_s_ = loop_before + seconds_since(t0);
   if (show_progress)
     progress.finish({sim_->step_count(), state_.time, state_.strain, state_.stress,
                      static_cast<std::int64_t>(events_.size()), 1.0});
   snapshot();
   summarise(r);
   if (writer_) writer_->flush();
-  if (!out_.empty()) r.summary.write(out_ + "/summary.json");
+  if (!out_.empty()) {
+    r.summary.write(out_ + "/summary.json");
+    // The run is complete: nothing is left to resume.
+    std::error_code ec;
+    std::filesystem::remove(out_ + "/" + kCheckpointName, ec);
+    std::filesystem::remove(out_ + "/run.h5.killed", ec);
+  }
   return r;
+}
+
+// Taken at a control-interval boundary, after a flush: the file holds at least the rows counted here.
+void CompressionTest::write_checkpoint() {
+  writer_->flush();
+  last_flush_ = Clock::now();
+  ByteWriter w;
+  ResumeInfo info{std::filesystem::absolute(s_.path).string(), opt_.overrides, s_.text, threads_, sim_->step_count()};
+  write_header(w, info);
+  w.vec(sim_->save_state());
+  w.value(state_);
+  w.value(stress_top_);
+  w.value(stress_bottom_);
+  w.value(next_snapshot_);
+  w.value(loop_s_);
+  w.value(resumes_);
+  w.value<std::uint64_t>(tensile_);
+  w.value<std::uint64_t>(shear_);
+  w.value<std::uint64_t>(events_.size());
+  for (const auto& e : events_) {
+    w.value(e.time);
+    w.value(e.strain);
+    w.value(e.stress);
+    for (const Vec3* v : {&e.position, &e.normal, &e.shear_force})
+      for (int a = 0; a < 3; ++a) w.value((*v)[a]);
+    w.value<std::int32_t>(e.mode == measure::BreakMode::Tensile ? 0 : 1);
+  }
+  w.vec(bond_state_);
+  for (const auto* v : {&t_, &strain_, &stress_, &ae_, &ex_, &ey_, &ke_ratio_, &unbalanced_, &imbalance_, &closure_})
+    w.vec(*v);
+  w.vec(loading_);
+  w.vec(cycle_);
+  w.value<std::uint64_t>(writer_->series_rows());
+  w.value<std::uint64_t>(writer_->event_rows());
+  w.value<std::uint64_t>(writer_->snapshots().size());
+  write_file_atomically(out_ + "/" + kCheckpointName, w.bytes());
+}
+
+void CompressionTest::resume() {
+  const std::string path = out_ + "/" + kCheckpointName;
+  const std::string bytes = read_bytes(path);
+  ByteReader r(bytes, path);
+  const ResumeInfo info = read_header(r, path);
+  if (info.scene_text != s_.text)
+    throw std::invalid_argument(fmt::format("cannot resume: the scene '{}' changed since the run started", s_.path));
+  std::vector<std::uint8_t> blob;
+  r.vec(blob);
+  sim_->restore_state(blob);
+  r.value(state_);
+  r.value(stress_top_);
+  r.value(stress_bottom_);
+  r.value(next_snapshot_);
+  r.value(loop_s_);
+  r.value(resumes_);
+  ++resumes_;
+  std::uint64_t tensile = 0, shear = 0, n = 0;
+  r.value(tensile);
+  r.value(shear);
+  tensile_ = tensile;
+  shear_ = shear;
+  r.value(n);
+  if (n > bytes.size()) throw std::runtime_error(fmt::format("checkpoint '{}' is corrupt", path));
+  events_.resize(n);
+  for (auto& e : events_) {
+    r.value(e.time);
+    r.value(e.strain);
+    r.value(e.stress);
+    for (Vec3* v : {&e.position, &e.normal, &e.shear_force})
+      for (int a = 0; a < 3; ++a) r.value((*v)[a]);
+    std::int32_t mode = 0;
+    r.value(mode);
+    e.mode = mode == 0 ? measure::BreakMode::Tensile : measure::BreakMode::Shear;
+  }
+  r.vec(bond_state_);
+  for (auto* v : {&t_, &strain_, &stress_, &ae_, &ex_, &ey_, &ke_ratio_, &unbalanced_, &imbalance_, &closure_}) r.vec(*v);
+  r.vec(loading_);
+  r.vec(cycle_);
+  std::uint64_t series_rows = 0, event_rows = 0, snapshots = 0;
+  r.value(series_rows);
+  r.value(event_rows);
+  r.value(snapshots);
+  if (!r.done() || t_.empty() || series_rows != t_.size() || event_rows != events_.size() ||
+      bond_state_.size() != specimen_.bonds.size())
+    throw std::runtime_error(fmt::format("checkpoint '{}' is inconsistent", path));
+  // The protocol's state is a deterministic function of the control states it was given: replay them
+  // (row k's state was the input of the (k+1)-th update; the last row's is the next loop's input).
+  ControlState c;
+  for (std::size_t k = 0; k + 1 < t_.size(); ++k) {
+    c.time = t_[k];
+    c.strain = strain_[k];
+    c.stress = stress_[k];
+    c.peak_stress = std::max(c.peak_stress, stress_[k]);
+    protocol_->update(c);
+  }
+  if (writer_) rebuild_file(out_ + "/run.h5.killed", series_rows, event_rows, snapshots);
+  log(fmt::format("rockdem: resumed at step {} (time {:.4e} s, {} series rows, {} events, {} snapshots)",
+                  sim_->step_count(), sim_->time(), series_rows, event_rows, snapshots));
+}
+
+// run.h5 anew from the killed file's first rows (the file is consistent up to its last flush, which
+// came at or after the checkpoint).
+void CompressionTest::rebuild_file(const std::string& old_path, std::size_t series_rows, std::size_t event_rows,
+                                   std::size_t snapshots) {
+  const Hdf5File old(old_path, Hdf5File::Mode::ReadOnly);
+  auto copy_table = [&](const char* table, std::size_t rows, bool events) {
+    if (rows == 0) return;
+    if (old.rows(table) < rows)
+      throw std::runtime_error(fmt::format("cannot resume: '{}' {} has {} rows, the checkpoint {}", old_path, table,
+                                           old.rows(table), rows));
+    std::vector<std::vector<double>> cols;
+    for (const auto& col : old.columns(table)) cols.push_back(old.read_column(table, col.name));
+    std::vector<double> row(cols.size());
+    for (std::size_t i = 0; i < rows; ++i) {
+      for (std::size_t j = 0; j < cols.size(); ++j) row[j] = cols[j][i];
+      events ? writer_->append_event(row) : writer_->append_series(row);
+    }
+  };
+  copy_table("/series", series_rows, false);
+  copy_table("/events", event_rows, true);
+  if (old.rows("/snapshots/index") < snapshots)
+    throw std::runtime_error(fmt::format("cannot resume: '{}' has fewer snapshots than the checkpoint", old_path));
+  const auto step = old.read_column("/snapshots/index", "step"), time = old.read_column("/snapshots/index", "time"),
+             strain = old.read_column("/snapshots/index", "strain"), stress = old.read_column("/snapshots/index", "stress");
+  for (std::size_t k = 0; k < snapshots; ++k) {
+    SnapshotData d;
+    d.step = static_cast<std::int64_t>(step[k]);
+    d.time = time[k];
+    d.strain = strain[k];
+    d.stress = stress[k];
+    if (sim_->size() > 0) {
+      d.id = old.read_row_uint32("/snapshots/id", k);
+      d.radius = old.read_row_double("/snapshots/radius", k);
+      d.broken_bonds = old.read_row_uint32("/snapshots/broken_bonds", k);
+      d.position = old.read_row_double("/snapshots/position", k);
+      d.velocity = old.read_row_double("/snapshots/velocity", k);
+    }
+    if (!specimen_.bonds.empty()) d.bond_state = old.read_row_uint32("/snapshots/bond_state", k);
+    writer_->write_snapshot(d);
+    if (s_.output.xdmf) write_xdmf(out_ + "/run.xdmf", "run.h5", writer_->snapshots());
+  }
+  writer_->flush();
 }
 
 void CompressionTest::summarise(RunResult& r) {
@@ -449,6 +727,7 @@ void CompressionTest::summarise(RunResult& r) {
   S.set("energy.closure_error_J", en.closure_error());
 
   S.set("run.completed", r.completed);
+  S.set("run.resumes", resumes_);
   S.set("run.stop_reason", stop_reason_);
   if (!r.completed) S.set("run.error", r.error);
   S.set("run.simulated_time_s", sim_->time());
@@ -467,6 +746,13 @@ void CompressionTest::summarise(RunResult& r) {
 }
 
 }  // namespace
+
+ResumeInfo read_resume_info(const std::string& dir) {
+  const std::string path = dir + "/" + kCheckpointName;
+  const std::string bytes = read_bytes(path);
+  ByteReader r(bytes, path);
+  return read_header(r, path);
+}
 
 RunResult run_compression_test(const Scene& scene, const RunOptions& options) {
   CompressionTest test(scene, options);

@@ -9,8 +9,10 @@
 //     state   = stress from platen forces / A_e, strain from platen gap, AE events, ν from measurement particles
 //     record a series row, events, and snapshots when due; flush periodically
 //   summarise: UCS, E, ν, breaks, orientations, failure plane, Kaiser cycles, energy closure, quasi-static checks
+#include <cstdint>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "io/summary.h"
 
@@ -22,7 +24,26 @@ struct RunOptions {
   std::string out_dir;       // where run.h5, run.xdmf, summary.json go (empty: scene's output.directory)
   int threads = -1;          // < 0: the scene's numerics.threads
   std::FILE* log = stdout;   // progress and messages; nullptr: silent
+  // Checkpoint/resume (see "Robustness" in docs/architecture.md). Every output.checkpoint_interval wall
+  // seconds the run flushes run.h5 and writes OUT/checkpoint.bin atomically (engine state, protocol
+  // inputs, measurement state, writer position). resume = true continues from OUT/checkpoint.bin: run.h5
+  // is rebuilt from the checkpointed rows of the killed file, and the results are bitwise those of an
+  // uninterrupted run. `overrides` are recorded in the checkpoint so that `rockdem run --resume` can
+  // reload the same scene.
+  bool resume = false;
+  std::vector<std::string> overrides;
 };
+
+// What a checkpoint records about how the run was started (for `rockdem run --resume DIR`).
+struct ResumeInfo {
+  std::string scene_path;
+  std::vector<std::string> overrides;
+  std::string scene_text;  // the scene file as read; resuming with a changed file is refused
+  int threads = -1;
+  std::int64_t step = 0;   // engine step of the checkpoint
+};
+// Reads DIR/checkpoint.bin's header. Throws std::runtime_error (missing, truncated or foreign file).
+ResumeInfo read_resume_info(const std::string& dir);
 
 struct RunResult {
   Summary summary;

@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# Every malformed scene of tests/bad_scenes/ through the real commands: `rockdem run` and `rockdem check`
+# must exit with status 2, print one message on stderr naming the file, the line (when the scene marks
+# one with "# <- error"), the key ("# expect-key:"), what was given and what was expected, and write
+# nothing: each runs in an empty working folder (the scene's output.directory is relative to it) and
+# the folder must stay empty. Then the resource limits: a scene estimated far beyond the machine is
+# refused by `rockdem run` (exit 2, nothing written) unless --force, and `rockdem check` prints both
+# estimates. Usage: bad_scenes_cli.sh ROCKDEM SOURCE_DIR
+set -uo pipefail
+bin=$1
+src=$2
+fail=0
+n=0
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+check_one() {  # command scene
+  local cmd=$1 scene=$2 name dir rc err key line
+  name=$(basename "$scene")
+  dir="$work/$cmd-$name"
+  mkdir -p "$dir"
+  (cd "$dir" && "$bin" "$cmd" "$scene" >"$work/stdout" 2>"$work/stderr" </dev/null)
+  rc=$?
+  err=$(cat "$work/stderr")
+  key=$(sed -n 's/^# expect-key: *//p' "$scene" | head -1)
+  line=$(grep -n '# <- error' "$scene" | head -1 | cut -d: -f1)
+  local why=""
+  [[ $rc -eq 2 ]] || why+=" exit status $rc, expected 2;"
+  [[ $(printf '%s\n' "$err" | grep -c .) -eq 1 ]] || why+=" stderr has $(printf '%s\n' "$err" | grep -c .) lines, expected 1;"
+  [[ $err == *"$name"* ]] || why+=" message does not name the file;"
+  [[ -z $line || $err == *"$name:$line"* ]] || why+=" message does not name line $line;"
+  [[ -z $key || $err == *"'$key'"* ]] || why+=" message does not name key '$key';"
+  [[ $err == *"given "* && $err == *"expected "* ]] || why+=" message lacks 'given' or 'expected';"
+  [[ -z $(ls -A "$dir") ]] || why+=" wrote: $(ls -A "$dir" | tr '\n' ' ');"
+  if [[ -n $why ]]; then
+    echo "FAIL rockdem $cmd $name:$why"
+    echo "     stderr: $err"
+    fail=1
+  fi
+  n=$((n + 1))
+}
+
+for scene in "$src"/tests/bad_scenes/*.toml; do
+  [[ $(basename "$scene") == _base.toml ]] && continue
+  check_one run "$scene"
+  check_one check "$scene"
+done
+echo "bad scenes: $n command runs checked"
+[[ $n -ge 60 ]] || { echo "FAIL: expected at least 30 bad scenes (found $((n / 2)))"; fail=1; }
+
+# The corpus's base scene itself is valid: check accepts it (guards against a corpus failing for one
+# shared reason).
+(cd "$work" && "$bin" check "$src/tests/bad_scenes/_base.toml" >/dev/null 2>&1) || { echo "FAIL: _base.toml is not valid"; fail=1; }
+
+# Resource limits: 0.15 mm spheres in the base specimen are ~8e7 particles (~90 GiB, ~5e5 h).
+huge=(--set specimen.mean_diameter=0.00015)
+dir="$work/huge"
+mkdir -p "$dir"
+(cd "$dir" && "$bin" run "$src/tests/bad_scenes/_base.toml" "${huge[@]}" --quiet >"$work/stdout" 2>"$work/stderr")
+rc=$?
+if [[ $rc -ne 2 || -n $(ls -A "$dir") ]] || ! grep -q "estimated memory" "$work/stderr" || ! grep -q "estimated run time" "$work/stderr" \
+   || ! grep -q -- "--force" "$work/stderr"; then
+  echo "FAIL: huge scene not refused with both estimates (exit $rc): $(cat "$work/stderr")"; fail=1
+fi
+(cd "$dir" && "$bin" check "$src/tests/bad_scenes/_base.toml" "${huge[@]}" >"$work/stdout" 2>"$work/stderr")
+rc=$?
+if [[ $rc -ne 0 ]] || ! grep -q "memory (rough)" "$work/stdout" || ! grep -q "run time (rough)" "$work/stdout" \
+   || ! grep -q "beyond this machine" "$work/stdout"; then
+  echo "FAIL: check of the huge scene (exit $rc) does not print both estimates and the warning"; cat "$work/stdout"; fail=1
+fi
+# ... and the base scene (within the limits) gets no warning.
+(cd "$dir" && "$bin" check "$src/tests/bad_scenes/_base.toml" >"$work/stdout" 2>&1)
+if grep -q "beyond this machine" "$work/stdout"; then echo "FAIL: base scene reported beyond the machine"; fail=1; fi
+[[ $fail -eq 0 ]] && echo "all bad-input checks passed"
+exit $fail
