@@ -12,6 +12,7 @@ Usage: run_robustness.py ROCKDEM SOURCE_DIR CASE
 """
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -145,18 +146,26 @@ def case_resume(tmp):
     ref, out = os.path.join(tmp, "reference"), os.path.join(tmp, "resumed")
     # The same scene and overrides for both (the resolved scene is stored in the file); the reference
     # checkpoints too but is never interrupted, so it also shows that checkpointing changes nothing.
-    every = ("--set", "output.checkpoint_interval=0.2")
+    # Checkpoints every 0.5 s of wall time, flushes every 0.01 s: killed 0.25 s after the first checkpoint,
+    # the file holds rows beyond it, which the resume must drop and recompute.
+    every = ("--set", "output.checkpoint_interval=0.5", "--set", "output.flush_interval=0.01")
     run(ref, *every)
     p = start(out, *every)
     ckpt = os.path.join(out, "checkpoint.bin")
     got = wait_for(lambda: os.path.exists(ckpt), p)
-    # Let the run go on past the checkpoint, so that rows written after it must be discarded on resume.
-    time.sleep(0.3)
+    time.sleep(0.25)
     if p.poll() is None:
         p.send_signal(signal.SIGKILL)
     p.wait()
     check(got and p.returncode == -signal.SIGKILL, f"run killed after a checkpoint (returncode {p.returncode})")
-    subprocess.run([BIN, "run", "--resume", out, "--quiet"], check=True, env=ENV)
+    with h5py.File(os.path.join(out, "run.h5"), "r", swmr=True) as f:
+        killed_rows = f["series"].shape[0]
+    r = subprocess.run([BIN, "run", "--resume", out], check=True, env=ENV, capture_output=True, text=True)
+    m = re.search(r"resumed at step \d+ .*?(\d+) series rows", r.stdout)
+    check(m is not None, f"the resume reports where it continues: {r.stdout[:300]!r}")
+    if m:
+        check(int(m.group(1)) < killed_rows,
+              f"the killed file had rows after the checkpoint ({killed_rows} on disk, checkpoint at {m.group(1)})")
     compare_runs(ref, out, "resumed vs uninterrupted")
     s = json.load(open(os.path.join(out, "summary.json")))
     check(s["run"]["resumes"] >= 1, "the summary records the resume")
