@@ -28,7 +28,7 @@ SceneEstimate estimate_scene(const Scene& s);
 // Run time from the engine's throughput on one thread (docs/performance.md, "Run-time estimate": measured
 // with `rockdem bench --threads 1` on the 2-core development machine). A rough figure: the bonded
 // specimen's contact count and the platen loading change it by a factor of order one.
-constexpr double kParticleStepsPerSecondOneThread = 4.0e6;
+constexpr double kParticleStepsPerSecondOneThread = 3.0e6;
 double estimated_run_seconds(const SceneEstimate& e);
 
 // Limits above which `rockdem run` refuses a scene unless --force is given.
