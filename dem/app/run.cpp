@@ -124,7 +124,9 @@ void add_run_command(CLI::App& app) {
     const std::string out = opt->out.empty() ? scene.output.directory : opt->out;
     if (!out.empty()) {
       if (const std::string why = output_problem(out); !why.empty()) {
-        fmt::print(stderr, "rockdem: output folder '{}' cannot be written: {}\n", out, why);
+        fmt::print(stderr, "rockdem: {}: key '{}': given \"{}\"; expected a folder that can be created and written ({})\n",
+                   opt->out.empty() ? scene.path : std::string("command line"), opt->out.empty() ? "output.directory" : "--out",
+                   out, why);
         throw CLI::RuntimeError(2);
       }
     }

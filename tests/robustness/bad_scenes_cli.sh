@@ -52,6 +52,15 @@ echo "bad scenes: $n command runs checked"
 # shared reason).
 (cd "$work" && "$bin" check "$src/tests/bad_scenes/_base.toml" >/dev/null 2>&1) || { echo "FAIL: _base.toml is not valid"; fail=1; }
 
+# An output folder given on the command line that cannot be created: the same one message, nothing written.
+dir="$work/badout"
+mkdir -p "$dir"
+(cd "$dir" && "$bin" run "$src/tests/bad_scenes/_base.toml" --out /dev/null/results --quiet >"$work/stdout" 2>"$work/stderr")
+rc=$?
+if [[ $rc -ne 2 || -n $(ls -A "$dir") || $(grep -c . "$work/stderr") -ne 1 ]] || ! grep -q "'--out': given \"/dev/null/results\"; expected" "$work/stderr"; then
+  echo "FAIL: --out /dev/null/results (exit $rc): $(cat "$work/stderr")"; fail=1
+fi
+
 # Resource limits: 0.15 mm spheres in the base specimen are ~8e7 particles (~90 GiB, ~5e5 h).
 huge=(--set specimen.mean_diameter=0.00015)
 dir="$work/huge"

@@ -146,14 +146,22 @@ def case_resume(tmp):
     ref, out = os.path.join(tmp, "reference"), os.path.join(tmp, "resumed")
     # The same scene and overrides for both (the resolved scene is stored in the file); the reference
     # checkpoints too but is never interrupted, so it also shows that checkpointing changes nothing.
-    # Checkpoints every 0.5 s of wall time, flushes every 0.01 s: killed 0.25 s after the first checkpoint,
-    # the file holds rows beyond it, which the resume must drop and recompute.
-    every = ("--set", "output.checkpoint_interval=0.5", "--set", "output.flush_interval=0.01")
+    # One checkpoint after 1.5 s of wall time, flushes every 0.01 s; killed once the file holds 3 rows
+    # beyond those on disk when the checkpoint appeared, which the resume must drop and recompute.
+    every = ("--set", "output.checkpoint_interval=1.5", "--set", "output.flush_interval=0.01")
     run(ref, *every)
     p = start(out, *every)
-    ckpt = os.path.join(out, "checkpoint.bin")
+    ckpt, h5 = os.path.join(out, "checkpoint.bin"), os.path.join(out, "run.h5")
+
+    def rows():
+        try:
+            with h5py.File(h5, "r", swmr=True) as f:
+                return f["series"].shape[0]
+        except Exception:
+            return 0
     got = wait_for(lambda: os.path.exists(ckpt), p)
-    time.sleep(0.25)
+    at_checkpoint = rows()
+    got = got and wait_for(lambda: rows() >= at_checkpoint + 3, p)
     if p.poll() is None:
         p.send_signal(signal.SIGKILL)
     p.wait()
