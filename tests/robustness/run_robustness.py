@@ -59,6 +59,15 @@ def wait_for(pred, proc, timeout=60.0):
     return False
 
 
+def series_rows(h5):
+    """Rows of /series on disk now (0 while the file does not exist or is not yet readable)."""
+    try:
+        with h5py.File(h5, "r", swmr=True) as f:
+            return f["series"].shape[0]
+    except Exception:
+        return 0
+
+
 def flatten(d, prefix=""):
     out = {}
     for k, v in d.items():
@@ -117,11 +126,7 @@ def case_readable_after_kill(tmp):
     h5 = os.path.join(out, "run.h5")
 
     def rows():
-        try:
-            with h5py.File(h5, "r", swmr=True) as f:
-                return f["series"].shape[0]
-        except Exception:
-            return 0
+        return series_rows(h5)
     ok = wait_for(lambda: rows() >= 20, p)
     if p.poll() is None:
         p.send_signal(signal.SIGKILL)
@@ -154,11 +159,7 @@ def case_resume(tmp):
     ckpt, h5 = os.path.join(out, "checkpoint.bin"), os.path.join(out, "run.h5")
 
     def rows():
-        try:
-            with h5py.File(h5, "r", swmr=True) as f:
-                return f["series"].shape[0]
-        except Exception:
-            return 0
+        return series_rows(h5)
     got = wait_for(lambda: os.path.exists(ckpt), p)
     at_checkpoint = rows()
     got = got and wait_for(lambda: rows() >= at_checkpoint + 3, p)
