@@ -17,7 +17,8 @@ function(rockdem_target_defaults target)
 endfunction()
 
 # Scene-parser fuzzing (tests/fuzz): libFuzzer needs clang. Configure a separate tree, e.g.
-#   CC=clang CXX=clang++ cmake -B build/fuzz -DROCKDEM_FUZZ=ON -DROCKDEM_SANITIZE=ON -DROCKDEM_WITH_FEM=OFF
+#   CC=clang CXX=clang++ cmake -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DROCKDEM_FUZZ=ON -DROCKDEM_SANITIZE=ON -DROCKDEM_WITH_FEM=OFF
+# (RelWithDebInfo: NDEBUG as shipped; toml++ asserts on some malformed keys that its release path reports as parse errors)
 # Everything is then instrumented for coverage (fuzzer-no-link); only the fuzz target links libFuzzer.
 option(ROCKDEM_FUZZ "Build the libFuzzer scene-parser harness (needs clang)" OFF)
 if(ROCKDEM_FUZZ)
