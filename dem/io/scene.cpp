@@ -417,7 +417,39 @@ void fill_derived(Scene& s) {
 
 }  // namespace
 
+namespace {
+// Position (line, column, 1-based) of the first byte that is not well-formed UTF-8, or {0, 0}. toml++ 3.3
+// reaches undefined behaviour on some malformed UTF-8 in keys (found by tests/fuzz), so a scene is checked
+// before it is parsed. Overlong forms, surrogates and code points above U+10FFFF are rejected (RFC 3629).
+std::pair<int, int> first_invalid_utf8(const std::string& t) {
+  int line = 1, col = 1;
+  for (std::size_t i = 0; i < t.size();) {
+    const auto c = static_cast<unsigned char>(t[i]);
+    std::size_t n = 0;
+    std::uint32_t cp = 0;
+    if (c < 0x80) { n = 1; cp = c; }
+    else if ((c & 0xE0) == 0xC0) { n = 2; cp = c & 0x1F; }
+    else if ((c & 0xF0) == 0xE0) { n = 3; cp = c & 0x0F; }
+    else if ((c & 0xF8) == 0xF0) { n = 4; cp = c & 0x07; }
+    else return {line, col};
+    if (i + n > t.size()) return {line, col};
+    for (std::size_t k = 1; k < n; ++k) {
+      const auto cc = static_cast<unsigned char>(t[i + k]);
+      if ((cc & 0xC0) != 0x80) return {line, col};
+      cp = (cp << 6) | (cc & 0x3F);
+    }
+    static constexpr std::uint32_t kMin[5] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < kMin[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return {line, col};
+    if (c == '\n') { ++line; col = 1; } else { ++col; }
+    i += n;
+  }
+  return {0, 0};
+}
+}  // namespace
+
 Scene parse_scene(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
+  if (const auto [line, col] = first_invalid_utf8(text); line > 0)
+    throw SceneError(path, line, col, "", "a byte sequence that is not UTF-8", "a TOML file in UTF-8");
   Scene s;
   s.path = path;
   s.text = text;

@@ -17,6 +17,12 @@ std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
 }  // namespace
 
+// AddressSanitizer brings its own operator new (and replacing it trips -Werror=mismatched-new-delete):
+// under ASan the allocation test is skipped.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kCountingAllocations = false;
+#else
+constexpr bool kCountingAllocations = true;
 void* operator new(std::size_t n) {
   if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n ? n : 1)) return p;
@@ -24,6 +30,7 @@ void* operator new(std::size_t n) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 namespace rockdem {
 namespace {
@@ -42,6 +49,7 @@ Specimen bonded_column() {
 }
 
 TEST(EngineApi, NoAllocationInTheTimeLoopAfterWarmUp) {
+  if (!kCountingAllocations) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   const auto s = bonded_column();
   SimulationParams p;
   p.integration.threads = 2;

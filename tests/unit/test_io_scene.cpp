@@ -233,3 +233,22 @@ TEST(IoScene, FemTableBelongsToRockfemAndIsSkipped) {
   EXPECT_DOUBLE_EQ(s.specimen.length, 0.1);
   EXPECT_THROW(parse_scene(base + "\n[femm]\nplaten = \"bonded\"\n", "typo.toml"), SceneError);
 }
+
+TEST(IoScene, InvalidUtf8IsRefusedBeforeTomlSeesIt) {
+  // The fuzzer's finding (tests/fuzz/findings/toml_unreachable_invalid_utf8.toml): malformed UTF-8 in a key
+  // sent toml++ into undefined behaviour; it is now one SceneError naming the line and column.
+  std::ifstream in(kSourceDir / "tests" / "fuzz" / "findings" / "toml_unreachable_invalid_utf8.toml", std::ios::binary);
+  const std::string bad((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(bad.empty());
+  try {
+    parse_scene(bad, "fuzz.toml");
+    FAIL() << "malformed UTF-8 must be refused";
+  } catch (const SceneError& e) {
+    EXPECT_GT(e.line(), 0);
+    EXPECT_NE(e.format().find("UTF-8"), std::string::npos) << e.format();
+  }
+  // Well-formed multi-byte text (a comment with units) is fine; an overlong '/' (C0 AF) and a surrogate are not.
+  EXPECT_NO_THROW(parse_scene(read(scene_path("default.toml")) + "\n# ρ in kg/m³, σ in Pa\n", "utf8.toml"));
+  EXPECT_THROW(parse_scene(std::string("# \xC0\xAF\n"), "overlong.toml"), SceneError);
+  EXPECT_THROW(parse_scene(std::string("# \xED\xA0\x80\n"), "surrogate.toml"), SceneError);
+}
