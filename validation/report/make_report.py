@@ -114,6 +114,7 @@ td,th{border:1px solid #bbb;padding:3px 6px;text-align:right}
 td.l,th.l{text-align:left}
 tr.fail td{background:#fdd;color:#900;font-weight:bold}
 tr.pass td{background:#efe}
+tr.reported td{background:#f4f4ff;color:#335}
 .badge{padding:2px 8px;border-radius:4px;color:#fff;font-weight:bold}
 .ok{background:#2a2}.bad{background:#c22}
 img{max-width:560px;margin:4px;border:1px solid #ddd}
@@ -135,7 +136,7 @@ def render(report):
              "<th>failing</th><th>run time (s)</th><th>result</th></tr>")
     for c in report["cases"]:
         qs = c.get("quantities", [])
-        nf = sum(1 for q in qs if not q.get("pass"))
+        nf = sum(1 for q in qs if q.get("pass") is False)
         cls = "pass" if c.get("pass") else "fail"
         h.append(f"<tr class={cls}><td class=l><a href='#{c['case']}'>{c['case']}</a></td>"
                  f"<td class=l>{html.escape(str(c.get('title','')))}</td><td>{len(qs)}</td><td>{nf}</td>"
@@ -151,12 +152,15 @@ def render(report):
             h.append("<table><tr><th class=l>quantity</th><th>unit</th><th>reference</th><th class=l>reference source</th>"
                      "<th>measured</th><th>error</th><th>tolerance</th><th>run time (s)</th><th>result</th></tr>")
             for q in qs:
-                cls = "pass" if q.get("pass") else "fail"
+                # pass = null: reported, not judged (a prediction without a tolerance); never shown as PASS.
+                judged = q.get("pass") is not None
+                cls = ("pass" if q.get("pass") else "fail") if judged else "reported"
+                verdict = ("PASS" if q.get("pass") else "FAIL") if judged else "reported"
                 ek = " (abs)" if q.get("error_kind") == "absolute" else ""
                 h.append(f"<tr class={cls}><td class=l>{html.escape(q['name'])}</td><td>{html.escape(str(q.get('unit','')))}</td>"
                          f"<td>{fmt(q.get('reference'))}</td><td class=l>{html.escape(str(q.get('reference_source','')))}</td>"
                          f"<td>{fmt(q.get('measured'))}</td><td>{fmt(q.get('error'))}{ek}</td><td>{fmt(q.get('tolerance'))}</td>"
-                         f"<td>{fmt(q.get('run_time_s'))}</td><td>{'PASS' if q.get('pass') else 'FAIL'}</td></tr>")
+                         f"<td>{fmt(q.get('run_time_s'))}</td><td>{verdict}</td></tr>")
             h.append("</table>")
         if c.get("notes"):
             h.append(f"<pre>{html.escape(c['notes'])}</pre>")
