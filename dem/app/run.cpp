@@ -146,9 +146,14 @@ void add_run_command(CLI::App& app) {
       fmt::print(stderr, "rockdem: {}: {}\n", scene.path, e.what());
       throw CLI::RuntimeError(2);
     } catch (const std::runtime_error& e) {
-      if (!resuming) throw;
-      fmt::print(stderr, "rockdem: cannot resume '{}': {}\n", opt->resume, e.what());
-      throw CLI::RuntimeError(2);
+      if (resuming) {
+        fmt::print(stderr, "rockdem: cannot resume '{}': {}\n", opt->resume, e.what());
+        throw CLI::RuntimeError(2);
+      }
+      // A run that could not be carried out (e.g. genesis used up its step budget): one message, exit 1,
+      // instead of an uncaught exception (abort).
+      fmt::print(stderr, "rockdem: {}: the run failed: {}\n", scene.path, e.what());
+      throw CLI::RuntimeError(1);
     }
     if (!opt->quiet) print_results(r.summary);
     if (!out.empty() && scene.output.figures && scene.output.hdf5) {
