@@ -25,6 +25,9 @@ SimulationParams RandomDensePackingParams::default_engine() {
   p.integration.rotation = true;
   p.integration.local_damping = 0.7;
   p.integration.adapt_dt = true;
+  // 0.9 of the critical step, which includes the dashpot factor (0.48 at e = 0.015): about the step of the
+  // former undamped 0.5 (validation/stability runs 0.9 x critical stably).
+  p.integration.safety = 0.9;
   p.integration.track_energy = false;
   return p;
 }
