@@ -453,8 +453,9 @@ void Simulation::update_critical_dt() {
   dt_crit_ = dtc * damping_stability_factor(params_.contact.zeta());
 }
 
-// All force kernels in one parallel region: the chunks of the contacts, wall contacts and bonds form
-// one list, scheduled dynamically (each chunk writes only its own outputs and partial sums).
+// All force kernels in one parallel region. Each thread takes the same fraction of the contact, wall
+// and bond chunks (contiguous blocks: the same region of the specimen as in the gather, see parallel.h);
+// each chunk writes only its own outputs and partial sums.
 void Simulation::compute_forces() {
   const ContactStepInfo ci{dt_, params_.integration.rotation, params_.integration.track_energy};
   const BondStepInfo bi{dt_, params_.integration.rotation};
@@ -462,27 +463,30 @@ void Simulation::compute_forces() {
   const std::size_t nwc = wc_.p.empty() ? 0 : wsum_.size();
   const std::size_t nbc = bonds_.intact > 0 ? bsum_.size() : 0;
   const std::size_t nc = c_.size(), nw = wc_.size(), nb = bonds_.size();
-  const long total = static_cast<long>(ncc + nwc + nbc);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_) if (threads_ > 1 && total > 4)
-  for (long q = 0; q < total; ++q) {
-    std::size_t c = static_cast<std::size_t>(q);
-    if (c < ncc) {
+  const auto block = [](std::size_t chunks, std::size_t t, std::size_t nt) {
+    return std::pair{chunks * t / nt, chunks * (t + 1) / nt};
+  };
+#pragma omp parallel num_threads(threads_) if (threads_ > 1 && ncc + nwc + nbc > 4)
+  {
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto [cb, ce] = block(ncc, t, nt);
+    for (std::size_t c = cb; c < ce; ++c) {
       ContactDissipation d;
       contact_law_->pairs(p_, c_, nc * c / ncc, nc * (c + 1) / ncc, ci, d);
       csum_[c].dashpot = d.dashpot;
       csum_[c].friction = d.friction;
-      continue;
     }
-    c -= ncc;
-    if (c < nwc) {
+    const auto [wb, we] = block(nwc, t, nt);
+    for (std::size_t c = wb; c < we; ++c) {
       ContactDissipation d;
       contact_law_->walls(p_, walls_, wc_, nw * c / nwc, nw * (c + 1) / nwc, ci, d);
       wsum_[c].dashpot = d.dashpot;
       wsum_[c].friction = d.friction;
-      continue;
     }
-    c -= nwc;
-    bsum_[c].failed = bond_law_->compute(p_, bonds_, nb * c / nbc, nb * (c + 1) / nbc, bi);
+    const auto [bb, be] = block(nbc, t, nt);
+    for (std::size_t c = bb; c < be; ++c)
+      bsum_[c].failed = bond_law_->compute(p_, bonds_, nb * c / nbc, nb * (c + 1) / nbc, bi);
   }
   if (nbc > 0) process_breaks();
   if (params_.integration.track_energy) {
