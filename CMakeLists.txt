@@ -11,7 +11,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(ROCKDEM_WITH_FEM "Build the deal.II FEM reference (rockfem)" ON)
-option(ROCKDEM_NATIVE "Tune for the build machine (-march=native); off so a build runs on any x86-64" OFF)
+option(ROCKDEM_NATIVE "Tune for the build machine (-march=native; the release preset turns it on: README commands build where they run)" OFF)
 option(ROCKDEM_WERROR "Treat warnings in rockdem's own code as errors" ON)
 option(ROCKDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ROCKDEM_BUILD_TESTS "Build the GoogleTest suites" ON)
