@@ -1,10 +1,15 @@
-// `rockdem bench [--threads N] [--steps S] [--repeats R]`: steps the standard bonded specimen in its
-// elastic stage and prints one JSON object. Until the random dense packing of dem/specimen exists, the
-// specimen is a perturbed simple cubic lattice: 14 x 14 x 28 spheres of 7 mm nominal diameter in the
-// 100 x 100 x 200 mm prism, radii uniform in [0.98, 1] x 3.5 mm, centres jittered by up to 0.2 % of D,
-// bonded to neighbours with surface gap < 5 % of D (about 5.6 bonds per sphere), seed-001 parameters
-// (E = 150 GPa, rho = 2630, mu = 0.5, e = 0.015, strengths 50 / 125 MPa), platens moving at 0.03 m/s.
-// Each variant is timed `repeats` times and the median is reported, after a warm-up of 50 steps.
+// `rockdem bench [--threads N] [--steps S] [--repeats R] [--specimen FILE] [--lattice]`: steps the standard
+// bonded specimen in its elastic stage and prints one JSON object.
+// The standard specimen is the seed-001 one of scenes/default.toml: a random dense packing by radius growth
+// (dem/specimen/random_dense_packing.h) of D = 7 mm spheres (truncated normal in [0.8, 1.2] D) in the
+// 100 x 100 x 200 mm prism at porosity 0.38 (about 6650 spheres), bonded where the gap is below 5 % of D
+// (about 5.8 bonds per sphere), Weibull strengths, seed 1. Genesis takes about a minute, so --specimen FILE
+// keeps it: the specimen is read from FILE if it exists, generated and written there otherwise.
+// --lattice replaces it by the quick stand-in of the first engine version: a perturbed simple cubic lattice
+// of side x side x 2 side spheres (radii uniform in [0.98, 1] x 3.5 mm, centres jittered by 0.2 % of D,
+// bonded with gap < 5 % of D). Engine parameters are seed 001's (E = 150 GPa, rho = 2630, mu = 0.5,
+// e = 0.015), platens moving at 0.03 m/s. Each variant is timed `repeats` times and the median is reported,
+// after a warm-up of 50 steps.
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -16,8 +21,12 @@
 #include <string>
 #include <vector>
 
+#include <filesystem>
+
 #include "engine/lattice.h"
 #include "engine/simulation.h"
+#include "specimen/random_dense_packing.h"
+#include "specimen/specimen_file.h"
 
 namespace rockdem::app {
 namespace {
@@ -29,7 +38,26 @@ struct BenchResult {
   std::size_t bonds = 0;
 };
 
-Specimen bench_specimen(bool bonded, int side) {
+// The seed-001 specimen of scenes/default.toml (the values of its [specimen] and [bonds] sections).
+Specimen standard_specimen(int threads, double* genesis_s) {
+  RandomDensePackingParams g;
+  g.target_porosity = 0.38;
+  g.bond_gap_tolerance = 0.05;
+  g.strengths = StrengthModel::seed001();
+  g.seed = 1;
+  g.engine.integration.threads = threads;
+  RandomDensePackingReport rep;
+  Specimen s = random_dense_packing(g, &rep);
+  *genesis_s = rep.wall_seconds;
+  return s;
+}
+
+Specimen without_bonds(Specimen s) {
+  s.bonds.clear();
+  return s;
+}
+
+Specimen lattice_specimen(bool bonded, int side) {
   LatticeOptions o;
   o.nx = side;
   o.ny = side;
@@ -77,11 +105,33 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--steps", *steps, "time steps per timed run")->check(CLI::Range(1L, 100000000L));
   cmd->add_option("--repeats", *repeats, "timed runs per variant (the median is reported)")->check(CLI::Range(1, 100));
   cmd->add_option("--variants", *variants, "also time the pay-for-what-you-use variants");
+  auto specimen_file = std::make_shared<std::string>();
+  auto lattice = std::make_shared<bool>(false);
+  cmd->add_option("--specimen", *specimen_file,
+                  "specimen file: read if it exists, else the standard specimen is generated and written there");
+  cmd->add_flag("--lattice", *lattice, "use the perturbed simple cubic stand-in (--side) instead of the standard specimen");
   cmd->callback([=]() {
     const int nt = *threads > 0 ? *threads : omp_get_max_threads();
     SimulationParams p;
     p.integration.threads = nt;
-    const Specimen bonded = bench_specimen(true, *side);
+    double genesis_s = 0.0;
+    std::string source;
+    Specimen bonded;
+    if (*lattice) {
+      bonded = lattice_specimen(true, *side);
+      source = fmt::format("perturbed simple cubic {}x{}x{}, D = 7 mm, bonded to neighbours (stand-in)", *side,
+                           *side, 2 * *side);
+    } else if (!specimen_file->empty() && std::filesystem::exists(*specimen_file)) {
+      bonded = read_specimen(*specimen_file);
+      source = fmt::format("read from {}", *specimen_file);
+    } else {
+      bonded = standard_specimen(nt, &genesis_s);
+      source = "seed-001 random dense packing (scenes/default.toml), generated";
+      if (!specimen_file->empty()) {
+        write_specimen(*specimen_file, bonded);
+        source += fmt::format(" and written to {}", *specimen_file);
+      }
+    }
     const auto full = run_variant("full", bonded, p, *steps, *repeats);
     std::vector<BenchResult> others;
     if (*variants) {
@@ -94,7 +144,7 @@ void add_bench_command(CLI::App& app) {
       q = p;
       q.contact.friction = 0.0;
       others.push_back(run_variant("frictionless", bonded, q, *steps, *repeats));
-      others.push_back(run_variant("no_bonds", bench_specimen(false, *side), p, *steps, *repeats));
+      others.push_back(run_variant("no_bonds", *lattice ? lattice_specimen(false, *side) : without_bonds(bonded), p, *steps, *repeats));
     }
     Simulation probe(bonded, p);
     std::string vjson;
@@ -102,12 +152,11 @@ void add_bench_command(CLI::App& app) {
       vjson += fmt::format(",\n    \"{}\": {{\"wall_s\": {:.6g}, \"particle_steps_per_s\": {:.6g}, \"speedup\": {:.4g}}}",
                            r.name, r.wall_s, r.rate, r.rate / full.rate);
     fmt::print(
-        "{{\n  \"specimen\": \"perturbed simple cubic {}x{}x{}, D = 7 mm, bonded to neighbours (stand-in for the "
-        "random dense packing)\",\n  \"particles\": {},\n  \"bonds\": {},\n  \"bonds_per_particle\": {:.4g},\n"
+        "{{\n  \"specimen\": \"{}\",\n  \"genesis_s\": {:.4g},\n  \"particles\": {},\n  \"bonds\": {},\n  \"bonds_per_particle\": {:.4g},\n"
         "  \"steps\": {},\n  \"repeats\": {},\n  \"threads\": {},\n  \"omp_wait_policy\": \"{}\",\n  \"dt_s\": {:.6g},\n  \"critical_dt_s\": {:.6g},\n"
         "  \"wall_s\": {:.6g},\n  \"particle_steps_per_s\": {:.6g},\n  \"variants\": {{\n    \"full\": {{\"wall_s\": "
         "{:.6g}, \"particle_steps_per_s\": {:.6g}, \"speedup\": 1}}{}\n  }}\n}}\n",
-        *side, *side, 2 * *side, bonded.size(), bonded.bonds.size(), 2.0 * static_cast<double>(bonded.bonds.size()) / static_cast<double>(bonded.size()),
+        source, genesis_s, bonded.size(), bonded.bonds.size(), 2.0 * static_cast<double>(bonded.bonds.size()) / static_cast<double>(bonded.size()),
         *steps, *repeats, nt, std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "default", probe.dt(), probe.critical_dt(), full.wall_s, full.rate, full.wall_s, full.rate, vjson);
   });
 }

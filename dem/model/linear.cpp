@@ -16,14 +16,15 @@ struct LinearLaw {
   double ks_ratio;         // Ks / Kn (seed 001: 0.2)
   double mu, zeta;
   bool shear_damping;
+  double cs_over_cn;       // sqrt(Ks / Kn) with shear damping, else 0
 
   Pair pair(double D, double /*rstar*/, double mstar, double /*delta*/, bool /*wall*/) const {
     const double kn = kn_per_diameter * D;
     const double ks = ks_ratio * kn;
-    // Critical damping 2 sqrt(m* k) times the damping ratio (from the restitution coefficient).
+    // Critical damping 2 sqrt(m* k) times the damping ratio (from the restitution coefficient);
+    // Cs = 2 zeta sqrt(m* Ks) = Cn sqrt(Ks / Kn).
     const double cn = 2.0 * zeta * std::sqrt(mstar * kn);
-    const double cs = shear_damping ? 2.0 * zeta * std::sqrt(mstar * ks) : 0.0;
-    return {kn, ks, cn, cs};
+    return {kn, ks, cn, cs_over_cn * cn};
   }
   double normal_force(const Pair& p, double delta) const { return p.kn * delta; }
   // The history is the incremental shear displacement u_s (rotated with the frame by the kernel).
@@ -38,7 +39,7 @@ class LinearContact final : public kernel::KernelContactLaw<LinearLaw> {
   std::string name() const override { return "linear"; }
   ContactStiffness stiffness(double ri, double rj) const override {
     const auto p = law_.pair(rj > 0.0 ? ri + rj : 2.0 * ri, 0.0, 1.0, 0.0, rj <= 0.0);
-    return {p.kn, law_.mu > 0.0 ? p.ks : 0.0};
+    return {p.kn, p.ks};
   }
   double strain_energy(double delta, double ri, double rj, const Vec3& hist) const override {
     const auto p = law_.pair(rj > 0.0 ? ri + rj : 2.0 * ri, 0.0, 1.0, delta, rj <= 0.0);
@@ -50,7 +51,8 @@ class LinearContact final : public kernel::KernelContactLaw<LinearLaw> {
 }  // namespace
 
 std::unique_ptr<ContactLaw> make_linear_contact(const ContactParams& c) {
-  const LinearLaw law{M_PI * c.youngs_modulus / 4.0, c.stiffness_ratio, c.friction, c.zeta(), c.shear_damping};
+  const LinearLaw law{M_PI * c.youngs_modulus / 4.0, c.stiffness_ratio, c.friction, c.zeta(), c.shear_damping,
+                      c.shear_damping ? std::sqrt(c.stiffness_ratio) : 0.0};
   return std::make_unique<LinearContact>(law);
 }
 
