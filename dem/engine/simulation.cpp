@@ -412,19 +412,22 @@ void Simulation::update_critical_dt() {
   const std::size_t n = p_.size();
   ktr_.assign(n, 0.0);
   krot_.assign(n, 0.0);
+  // Shear springs only act where there is friction (mu = 0: no shear force at all).
+  const double mu = params_.contact.friction;
+  const double shear_pp = mu > 0.0 ? 1.0 : 0.0;
   for (std::size_t k = 0; k < c_.size(); ++k) {
     const std::uint32_t i = c_.i[k], j = c_.j[k];
     const auto s = contact_law_->stiffness(p_.r[i], p_.r[j]);
     ktr_[i] += s.kn;
     ktr_[j] += s.kn;
-    krot_[i] += p_.r[i] * p_.r[i] * s.ks;
-    krot_[j] += p_.r[j] * p_.r[j] * s.ks;
+    krot_[i] += p_.r[i] * p_.r[i] * s.ks * shear_pp;
+    krot_[j] += p_.r[j] * p_.r[j] * s.ks * shear_pp;
   }
   for (std::size_t k = 0; k < wc_.size(); ++k) {
     const std::uint32_t i = wc_.p[k];
     const auto s = contact_law_->stiffness(p_.r[i], 0.0);
     ktr_[i] += s.kn;
-    krot_[i] += p_.r[i] * p_.r[i] * s.ks;
+    if (walls_[wc_.wall[k]].contact_friction(mu) > 0.0) krot_[i] += p_.r[i] * p_.r[i] * s.ks;
   }
   for (std::size_t k = 0; k < bonds_.size(); ++k) {
     if (bonds_.broken[k] != kIntact) continue;
@@ -441,7 +444,7 @@ void Simulation::update_critical_dt() {
     if (ktr_[k] == 0.0) {
       const auto s = contact_law_->stiffness(p_.r[k], p_.r[k]);
       ktr_[k] = s.kn;
-      krot_[k] = p_.r[k] * p_.r[k] * s.ks;
+      krot_[k] = p_.r[k] * p_.r[k] * s.ks * shear_pp;
     }
     dtc = std::min(dtc, std::sqrt(p_.m[k] / ktr_[k]));
     if (rot && krot_[k] > 0.0) dtc = std::min(dtc, std::sqrt(p_.inertia[k] / krot_[k]));
@@ -729,6 +732,11 @@ std::size_t Simulation::add_wall(const Vec3& point, const Vec3& normal) {
 void Simulation::set_wall_velocity(std::size_t w, const Vec3& v) {
   walls_.at(w).mode = Wall::Mode::Velocity;
   walls_[w].velocity = v;
+}
+
+void Simulation::set_wall_friction(std::size_t w, double mu) {
+  if (!(mu >= 0.0)) throw std::invalid_argument(fmt::format("wall friction {} must be >= 0", mu));
+  walls_.at(w).friction = mu;
 }
 
 void Simulation::set_wall_servo(std::size_t w, double target_force, double gain, double max_speed) {

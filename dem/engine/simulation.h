@@ -101,6 +101,8 @@ class Simulation {
   std::size_t wall_count() const { return walls_.size(); }
   const Wall& wall(std::size_t w) const { return walls_[w]; }
   void set_wall_velocity(std::size_t w, const Vec3& v);
+  // Friction coefficient of this wall's contacts (>= 0, +inf: no slip), instead of the contact law's.
+  void set_wall_friction(std::size_t w, double mu);
   // Servo: the wall moves along its normal with speed gain * (target - F), |speed| <= max_speed, where F
   // is the compressive normal force on it; target = stress * area for a stress target.
   void set_wall_servo(std::size_t w, double target_force, double gain, double max_speed);

@@ -7,7 +7,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace rockdem {
@@ -98,6 +100,10 @@ struct Wall {
   double servo_gain = 0.0;             // m/s per N
   double servo_max_speed = 0.0;        // m/s
   double moved_since_rebuild = 0.0;    // m
+  // Friction coefficient of the sphere-wall contacts of this wall; NaN: the contact law's mu (0: frictionless
+  // wall, +inf: no slip). A platen may differ from the particles (validation: frictionless platens).
+  double friction = std::numeric_limits<double>::quiet_NaN();
+  double contact_friction(double law_mu) const { return std::isnan(friction) ? law_mu : friction; }
   // Compressive normal force on the wall (> 0 when particles push on it).
   double normal_force() const { return -force.dot(normal); }
 };

@@ -126,6 +126,7 @@ struct LoadingParams {
   double platen_speed = 0.03;        // m/s, top platen (seed 001 Table 1); bottom platen fixed
   double strain_limit = 0.02;        // -, stop at this axial strain
   double post_peak_fraction = 0.8;   // -, stop when stress < fraction * peak after the peak
+  std::optional<double> platen_friction;  // -, particle-platen friction; unset: material.friction
   CyclicParams cyclic;
 };
 

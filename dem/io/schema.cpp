@@ -277,6 +277,10 @@ std::vector<KeySpec> build_schema() {
   t.push_back(real("loading.post_peak_fraction", "-", between(0.0, 1.0, false, true), 0.8,
                    "stop when the stress has fallen below this fraction of its peak (0: never)",
                    [](auto& s) -> auto& { return s.loading.post_peak_fraction; }));
+  t.push_back(real_opt("loading.platen_friction", "-", nonnegative(),
+                       "friction coefficient of the particle-platen contacts (default: material.friction, as in "
+                       "seed 001; 0: frictionless platens)",
+                       [](auto& s) -> auto& { return s.loading.platen_friction; }));
   t.push_back(real_list("loading.cyclic.targets", "Pa or -", positive(),
                         "stress targets of the cycles, strictly increasing (cyclic only; required there)",
                         [](auto& s) -> auto& { return s.loading.cyclic.targets; }));

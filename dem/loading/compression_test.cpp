@@ -261,6 +261,10 @@ void CompressionTest::setup() {
   }
   bottom_ = sim_->add_wall(Vec3(0, 0, zlo), Vec3::UnitZ());
   top_ = sim_->add_wall(Vec3(0, 0, zhi), -Vec3::UnitZ());
+  if (s_.loading.platen_friction) {
+    sim_->set_wall_friction(bottom_, *s_.loading.platen_friction);
+    sim_->set_wall_friction(top_, *s_.loading.platen_friction);
+  }
   h0_ = zhi - zlo;
   const Vec3 size = specimen_.box.size();
   area_ = measure::effective_area(size.x(), size.y(), s_.specimen.mean_diameter, s_.measurement.area_beta);

@@ -12,6 +12,8 @@
 //     void set_shear_force(Vec3& hist, const Vec3& fs, const Pair&) const;  // after a slip
 //   };
 // Template flags make a scene pay only for what it uses: Shear (mu > 0), Slip (mu finite), Rot (rotation).
+// The friction coefficient is an argument of the kernel: the law's mu for sphere-sphere contacts, the
+// wall's own (Wall::contact_friction) for sphere-wall contacts.
 #include <cmath>
 
 #include "model/contact_law.h"
@@ -44,7 +46,7 @@ struct FrameRotation {
 // (the second body; the wall for sphere-wall contacts is body i). vrel: velocity of j relative to i at
 // the contact point. phi: frame spin angle about n this step.
 template <class Law, bool Shear, bool Slip>
-inline Vec3 contact_force(const Law& law, const typename Law::Pair& pc, double delta, const Vec3& n,
+[[gnu::always_inline]] inline Vec3 contact_force(const Law& law, double mu, const typename Law::Pair& pc, double delta, const Vec3& n,
                           const Vec3& vrel, const Vec3& turn, double phi, Vec3& hist, bool was_touching, double dt,
                           bool energy, ContactDissipation& diss) {
   const double vn = vrel.dot(n);
@@ -65,7 +67,7 @@ inline Vec3 contact_force(const Law& law, const typename Law::Pair& pc, double d
     bool sliding = false;
     if constexpr (Slip) {
       // Mohr-Coulomb: |Fs| <= mu Fn with the elastic normal force (seed 000 Fig. 1a).
-      const double limit = law.mu * std::max(fe, 0.0);
+      const double limit = mu * std::max(fe, 0.0);
       const double fs2 = fs.squaredNorm();
       if (fs2 > limit * limit) {
         const double fsn = std::sqrt(fs2);
@@ -109,12 +111,13 @@ void pair_loop(const Law& law, const ParticleStore& p, PairContacts& c, std::siz
       continue;
     }
     const double dist = std::sqrt(dist2);
-    const Vec3 n = d / dist;
+    const double inv_dist = 1.0 / dist;
+    const Vec3 n = d * inv_dist;
     const double delta = rsum - dist;
     // Contact point in the middle of the overlap: arms li n from i and -lj n from j.
     const double li = r[i] - 0.5 * delta, lj = dist - li;
     const Vec3 vc = v[j] - v[i];
-    const Vec3 turn = n.cross(vc) * (dt / dist);
+    const Vec3 turn = n.cross(vc) * (dt * inv_dist);
     Vec3 vrel = vc;
     double phi = 0.0;
     if constexpr (Rot) {
@@ -124,7 +127,7 @@ void pair_loop(const Law& law, const ParticleStore& p, PairContacts& c, std::siz
     const double mstar = m[i] * m[j] / (m[i] + m[j]);
     // D = mean diameter of the pair (seed 001: Kn = pi D E / 4); R* = Ri Rj / (Ri + Rj).
     const auto pc = law.pair(rsum, r[i] * r[j] / rsum, mstar, delta, false);
-    const Vec3 fj = contact_force<Law, Shear, Slip>(law, pc, delta, n, vrel, turn, phi, c.hist[k],
+    const Vec3 fj = contact_force<Law, Shear, Slip>(law, law.mu, pc, delta, n, vrel, turn, phi, c.hist[k],
                                                     c.touching[k] != 0, dt, info.energy, diss);
     c.touching[k] = 1;
     c.ft[4 * k] = -fj;
@@ -166,7 +169,8 @@ void wall_loop(const Law& law, const ParticleStore& p, const std::vector<Wall>& 
     }
     // Ball-wall: D = the ball's diameter, R* = R, m* = m.
     const auto pc = law.pair(2.0 * p.r[i], p.r[i], p.m[i], delta, true);
-    const Vec3 fj = contact_force<Law, Shear, Slip>(law, pc, delta, n, vrel, Vec3::Zero(), phi, c.hist[k],
+    const Vec3 fj = contact_force<Law, Shear, Slip>(law, wl.contact_friction(law.mu), pc, delta, n, vrel,
+                                                    Vec3::Zero(), phi, c.hist[k],
                                                     c.touching[k] != 0, dt, info.energy, diss);
     c.touching[k] = 1;
     c.f[k] = fj;
@@ -194,7 +198,14 @@ void dispatch_pairs(const Law& law, const ParticleStore& p, PairContacts& c, std
 template <class Law>
 void dispatch_walls(const Law& law, const ParticleStore& p, const std::vector<Wall>& walls, WallContacts& c,
                     std::size_t b, std::size_t e, const ContactStepInfo& info, ContactDissipation& diss) {
-  const bool shear = law.mu > 0.0, slip = std::isfinite(law.mu);
+  // One instance for all walls: shear if any wall has friction, slip if any wall's friction is finite (a
+  // frictionless wall on the shear path slips at a zero limit, a no-slip one never reaches its limit).
+  bool shear = false, slip = false;
+  for (const Wall& wl : walls) {
+    const double mu = wl.contact_friction(law.mu);
+    shear = shear || mu > 0.0;
+    slip = slip || std::isfinite(mu);
+  }
   if (!shear) {
     if (info.rotation) wall_loop<Law, false, false, true>(law, p, walls, c, b, e, info, diss);
     else wall_loop<Law, false, false, false>(law, p, walls, c, b, e, info, diss);

@@ -44,7 +44,8 @@ class ContactLaw {
   virtual void walls(const ParticleStore& p, const std::vector<Wall>& walls, WallContacts& c,
                      std::size_t begin, std::size_t end, const ContactStepInfo& info,
                      ContactDissipation& diss) const = 0;
-  // Stiffness of a contact between radii ri and rj (rj <= 0: a wall), for the critical time step.
+  // Stiffness of a contact between radii ri and rj (rj <= 0: a wall), for the critical time step; ks is
+  // the shear spring's, which the engine counts only where the friction coefficient is > 0.
   virtual ContactStiffness stiffness(double ri, double rj) const = 0;
   // Elastic energy held by a contact with overlap delta > 0 and shear history hist (rj <= 0: a wall).
   virtual double strain_energy(double delta, double ri, double rj, const Vec3& hist) const = 0;

@@ -45,7 +45,7 @@ class HertzMindlinContact final : public kernel::KernelContactLaw<HertzLaw> {
   ContactStiffness stiffness(double ri, double rj) const override {
     const double rstar = rj > 0.0 ? ri * rj / (ri + rj) : ri;
     const auto p = law_.pair(2.0 * rstar, rstar, 1.0, reference_overlap_ * rstar, rj <= 0.0);
-    return {p.kn, law_.mu > 0.0 ? p.ks : 0.0};
+    return {p.kn, p.ks};
   }
   // Normal: integral of Fn = 8/15 E* sqrt(R*) delta^(5/2); shear: |Fs|^2 / (2 ks) at the current ks.
   double strain_energy(double delta, double ri, double rj, const Vec3& hist) const override {

@@ -67,8 +67,9 @@ TEST(LinearContact, RestitutionMatchesDampedOscillator) {
 
 // A sphere held at overlap delta on a wall and dragged along it: the shear force grows as Ks s until
 // it reaches mu Kn delta and stays there (Kn = pi D E / 4 with D the ball's diameter, Ks = 0.2 Kn);
-// the friction work is mu Kn delta times the distance slid.
-TEST(LinearContact, FrictionSlipThreshold) {
+// the friction work is mu Kn delta times the distance slid. mu is the contact law's, or the wall's own
+// (Simulation::set_wall_friction) when wall_mu >= 0.
+void check_slip_threshold(double law_mu, double wall_mu) {
   const double delta = 1e-6, v = 0.01, dt = 1e-7;
   Specimen s;
   s.id = {3};
@@ -76,23 +77,38 @@ TEST(LinearContact, FrictionSlipThreshold) {
   s.radius = {kR};
   SimulationParams p;
   p.contact.damping_ratio = 0.0;
+  p.contact.friction = law_mu;
   p.integration.dt = dt;
   Simulation sim(s, p);
   sim.add_wall(Vec3::Zero(), Vec3::UnitZ());
+  if (wall_mu >= 0.0) sim.set_wall_friction(0, wall_mu);
+  const double mu = wall_mu >= 0.0 ? wall_mu : law_mu;
   sim.set_fixed(0, true);
   sim.set_velocity(0, Vec3(v, 0, 0));
   const double kn = M_PI * 2 * kR * 150e9 / 4, ks = 0.2 * kn;
-  const double limit = 0.5 * kn * delta;
+  const double limit = mu * kn * delta;
   const double s_slip = limit / ks;
-  const int steps = static_cast<int>(3 * s_slip / (v * dt));
+  // Drag to three times the slip distance (or 100 steps on a frictionless wall).
+  const int steps = mu > 0.0 ? static_cast<int>(3 * s_slip / (v * dt)) : 100;
   for (int k = 1; k <= steps; ++k) {
     sim.step(1);
     const double expected = std::min(ks * v * dt * k, limit);
-    ASSERT_NEAR(sim.wall_force(0).x(), expected, 1e-9 * limit) << "step " << k;
+    ASSERT_NEAR(sim.wall_force(0).x(), expected, 1e-9 * kn * delta) << "step " << k;
     ASSERT_NEAR(sim.wall_normal_force(0), kn * delta, 1e-9 * kn * delta);
   }
   const double slid = v * dt * steps - s_slip;
-  EXPECT_NEAR(sim.energy().friction, limit * slid, 1e-3 * limit * slid);
+  EXPECT_NEAR(sim.energy().friction, limit * slid, 1e-3 * limit * slid + 1e-30);
+}
+
+TEST(LinearContact, FrictionSlipThreshold) { check_slip_threshold(0.5, -1.0); }
+
+// A platen with its own friction: lower than the particles', zero (frictionless platen: no shear force at
+// all), and friction on a wall while the particles are frictionless (the kernel's shear path is chosen
+// from the walls' coefficients, not only the law's).
+TEST(LinearContact, WallFrictionOverridesTheLaw) {
+  check_slip_threshold(0.5, 0.2);
+  check_slip_threshold(0.5, 0.0);
+  check_slip_threshold(0.0, 0.3);
 }
 
 TEST(ContactRegistry, UnknownLawListsTheAvailableOnes) {

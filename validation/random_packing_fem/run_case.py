@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Random dense packing, elastic stage, against rockfem (isotropic). See README.md.
 
-1. DEM between frictionless platens (friction 0) -> E0, nu0 (interior strains from particle positions);
+1. DEM between frictionless platens (loading.platen_friction = 0) -> E0, nu0 (interior strains from particle positions);
 2. rockfem isotropic (E0, nu0), bonded platens (the no-slip limit of frictional platens);
 3. DEM with the seed-001 platen condition (friction 0.5) -> apparent modulus (platen force / (L B) over the
    platen strain), lateral bulge along the height, every particle's displacement; compared with (2).
@@ -25,12 +25,12 @@ SEED001 = HERE.parent.parent / "scenes" / "default.toml"
 
 
 def scene(L, H, D, friction, strain, snapshots=8):
-    """The seed-001 scene (scenes/default.toml) with a prism L x L x H, diameter D, unbreakable bonds, stopped at a
-    small strain. Overrides are --set strings."""
+    """The seed-001 scene (scenes/default.toml) with a prism L x L x H, diameter D, unbreakable bonds, platen
+    friction `friction` (the particles keep seed 001's 0.5), stopped at a small strain. Overrides are --set strings."""
     speed = 0.03
     t_total = strain * H / speed
     return [f"specimen.length={L}", f"specimen.width={L}", f"specimen.height={H}", f"specimen.mean_diameter={D}",
-            f"material.friction={friction}", "bonds.tensile.mean=1.0e13", "loading.strain_limit=%r" % strain,
+            f"loading.platen_friction={friction}", "bonds.tensile.mean=1.0e13", "loading.strain_limit=%r" % strain,
             "loading.post_peak_fraction=0.5", f"output.snapshot_interval={t_total / snapshots!r}",
             f"measurement.series_interval={t_total / 200!r}", "output.xdmf=false", "output.figures=false",
             "numerics.threads=1"]
@@ -58,7 +58,7 @@ def body(args, res):
     table = []
     for L, H, D in cases:
         tag = f"D{D*1e3:.0f}mm_{L*1e3:.0f}x{H*1e3:.0f}"
-        # (1) frictionless platens: E0, nu0 from the interior (friction 0 everywhere: one friction in the engine)
+        # (1) frictionless platens (particle friction 0.5 as in seed 001): E0, nu0 from the interior
         t0, s0, f0 = run(args, f"{tag}_frictionless", scene(L, H, D, 0.0, strain))
         m0 = lt.measure(f0)
         area_e = s0["specimen"]["effective_area_m2"]
@@ -130,9 +130,9 @@ def body(args, res):
                 bulge_err, 0.25, error_kind="absolute", run_time_s=ttot)
         res.add(f"{tag}: particle displacement RMS relative error", "-", 0.0, "rockfem bonded at particle centres",
                 rms, 0.10, error_kind="absolute", run_time_s=ttot)
-        # the confound of README.md: friction 0 (step 1) also drops the contact shear springs, so the material of
-        # step 1 is not that of step 3; their interior moduli should agree to the 5 % of a continuum comparison
-        res.add(f"{tag}: interior E of the mu=0.5 run vs E0 (mu=0)", "Pa", E0, "frictionless DEM interior (step 1)",
+        # the same material between frictionless and frictional platens: away from the platens the interior
+        # moduli should agree to the 5 % of a continuum comparison (the platen condition only acts near the ends)
+        res.add(f"{tag}: interior E with platen mu=0.5 vs E0 (platen mu=0)", "Pa", E0, "frictionless-platen DEM interior (step 1)",
                 m1["E"] * area_e / (L * L), 0.05, run_time_s=t1)
         res.note(f"{tag}: E0 = {E0:.4e} Pa, nu0 = {nu0:.4f} (frictionless DEM interior); DEM mu=0.5 interior E = "
                  f"{m1['E'] * area_e / L**2:.4e}, nu = {m1['nu']:.4f}; apparent E DEM = {Eapp:.4e}, FEM = "
