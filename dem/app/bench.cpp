@@ -2,13 +2,15 @@
 // bonded specimen in its elastic stage and prints one JSON object.
 // The standard specimen is the seed-001 one of scenes/default.toml: a random dense packing by radius growth
 // (dem/specimen/random_dense_packing.h) of D = 7 mm spheres (truncated normal in [0.8, 1.2] D) in the
-// 100 x 100 x 200 mm prism at porosity 0.38 (about 6650 spheres), bonded where the gap is below 5 % of D
-// (about 5.8 bonds per sphere), Weibull strengths, seed 1. Genesis takes about a minute, so --specimen FILE
-// keeps it: the specimen is read from FILE if it exists, generated and written there otherwise.
+// 100 x 100 x 200 mm prism at porosity 0.38 (6649 spheres), bonded where the gap is below 5 % of the smaller
+// radius (about 5.8 bonds per sphere), Weibull strengths, seed 1. Genesis takes about 50 s, so --specimen FILE
+// keeps it: the specimen is read from FILE if it exists, generated and written there otherwise (a run's
+// run.h5, e.g. results/default/run.h5 of README command 1, is a specimen file too).
 // --lattice replaces it by the quick stand-in of the first engine version: a perturbed simple cubic lattice
 // of side x side x 2 side spheres (radii uniform in [0.98, 1] x 3.5 mm, centres jittered by 0.2 % of D,
-// bonded with gap < 5 % of D). Engine parameters are seed 001's (E = 150 GPa, rho = 2630, mu = 0.5,
-// e = 0.015), platens moving at 0.03 m/s. Each variant is timed `repeats` times and the median is reported,
+// bonded with gap < 5 % of D). Engine parameters are those of scenes/default.toml (seed 001: E = 150 GPa,
+// rho = 2630, mu = 0.5, e = 0.015; calibrated bonds E-bar = 15 GPa, lambda-bar = 1.7; local damping 0.7,
+// skin 0.05 D, safety factor 0.6), platens moving at 0.03 m/s. Each variant is timed `repeats` times and the median is reported,
 // after a warm-up of 50 steps.
 
 #include <CLI/CLI.hpp>
@@ -42,7 +44,7 @@ struct BenchResult {
 Specimen standard_specimen(int threads, double* genesis_s) {
   RandomDensePackingParams g;
   g.target_porosity = 0.38;
-  g.bond_gap_tolerance = 0.05;
+  g.bond_gap_tolerance = 0.025;  // x D: bonds.gap_tolerance = 0.05 of the smaller radius (specimen/from_scene.cpp)
   g.strengths = StrengthModel::seed001();
   g.seed = 1;
   g.engine.integration.threads = threads;
@@ -114,6 +116,12 @@ void add_bench_command(CLI::App& app) {
     const int nt = *threads > 0 ? *threads : omp_get_max_threads();
     SimulationParams p;
     p.integration.threads = nt;
+    // The engine as scenes/default.toml sets it: calibrated bonds, local damping, skin, safety factor.
+    p.bond.youngs_modulus = 15e9;
+    p.bond.radius_multiplier = 1.7;
+    p.integration.local_damping = 0.7;
+    p.integration.skin = 0.05 * 7e-3;  // numerics.verlet_skin = 0.05 of D
+    p.integration.safety = 0.6;
     double genesis_s = 0.0;
     std::string source;
     Specimen bonded;
