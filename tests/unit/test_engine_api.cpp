@@ -17,19 +17,35 @@ std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
 }  // namespace
 
-// AddressSanitizer brings its own operator new (and replacing it trips -Werror=mismatched-new-delete):
-// under ASan the allocation test is skipped.
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__)  // gcc
+#define ROCKDEM_TEST_ASAN 1
+#elif defined(__has_feature)  // clang
+#if __has_feature(address_sanitizer)
+#define ROCKDEM_TEST_ASAN 1
+#endif
+#endif
+
+#if defined(ROCKDEM_TEST_ASAN)
+// Under AddressSanitizer operator new/delete stay ASan's own: replacing them would turn off its
+// new/delete and new[]/delete mismatch checks for the whole unit-test binary, so the release and debug
+// builds count instead. (ASan's allocator hook, __sanitizer_install_malloc_and_free_hooks, would count
+// malloc too, and then sees libgomp allocate a team on every `omp parallel` whose `if` clause is false,
+// e.g. every parallel_chunks call on 512 items or fewer: 3051 in this test's 1500 steps; reported for
+// engine/parallel.h.)
 constexpr bool kCountingAllocations = false;
 #else
 constexpr bool kCountingAllocations = true;
-void* operator new(std::size_t n) {
+// Replacement global operator new/delete over malloc/free (operator new[], delete[] and the nothrow
+// forms forward to these). noinline: gcc 12 otherwise inlines one half into a caller that also sees the
+// other (new + free, malloc + operator delete) and reports -Wmismatched-new-delete, a false positive
+// (at -O2, i.e. the sanitize preset's RelWithDebInfo, inlining delete; at -O3 inlining new).
+[[gnu::noinline]] void* operator new(std::size_t n) {
   if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 #endif
 
 namespace rockdem {
@@ -49,7 +65,7 @@ Specimen bonded_column() {
 }
 
 TEST(EngineApi, NoAllocationInTheTimeLoopAfterWarmUp) {
-  if (!kCountingAllocations) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  if (!kCountingAllocations) GTEST_SKIP() << "allocation counting is off under AddressSanitizer (see above)";
   const auto s = bonded_column();
   SimulationParams p;
   p.integration.threads = 2;

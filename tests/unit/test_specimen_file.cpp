@@ -34,7 +34,9 @@ void expect_identical(const Specimen& a, const Specimen& b) {
   EXPECT_EQ(a.id, b.id);
   EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), a.size() * sizeof(Vec3)), 0);
   EXPECT_EQ(std::memcmp(a.radius.data(), b.radius.data(), a.size() * sizeof(double)), 0);
-  EXPECT_EQ(std::memcmp(a.bonds.data(), b.bonds.data(), a.bonds.size() * sizeof(BondSpec)), 0);
+  // An unbonded specimen has no bonds: data() may then be null, which memcmp must not be given (UBSan).
+  EXPECT_TRUE(a.bonds.empty() ||
+              std::memcmp(a.bonds.data(), b.bonds.data(), a.bonds.size() * sizeof(BondSpec)) == 0);
   EXPECT_EQ(std::memcmp(&a.box, &b.box, sizeof(Box)), 0);
   EXPECT_EQ(a.provenance.packing, b.provenance.packing);
   EXPECT_EQ(a.provenance.seed, b.provenance.seed);
