@@ -1,15 +1,42 @@
 #!/usr/bin/env bash
-# Runs the scene fuzzer for a bounded time on a fresh corpus seeded from scenes/ and tests/bad_scenes/.
-# libFuzzer exits non-zero on a crash, a sanitizer report, a slow input (-timeout) or excess memory.
-# Usage: run_fuzz.sh FUZZER SOURCE_DIR SECONDS
+# CTest robustness.fuzz_scene: configures and builds the small clang tree of tests/fuzz in BUILD_DIR
+# (incrementally: a re-run with nothing changed costs seconds), then runs the scene fuzzer for SECONDS on a corpus kept in BUILD_DIR/corpus (seeded on every run from
+# scenes/, tests/bad_scenes/ and the committed findings, so known crashers are re-checked and the corpus
+# grows across runs). Fails on a crash, a sanitizer report, an input slower than 5 s or above 2 GB; the
+# crashing input is kept in tests/fuzz/findings/ (crash-*, timeout-*, oom-*) and printed as hex.
+# Usage: run_fuzz.sh SOURCE_DIR BUILD_DIR SECONDS [CLANG++]
 set -euo pipefail
-fuzzer=$1 src=$2 seconds=$3
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-mkdir "$work/corpus"
-cp "$src"/scenes/*.toml "$src"/tests/bad_scenes/*.toml "$work/corpus/"
-cd "$work"
+src=$1 build=$2 seconds=$3 cxx=${4:-}
+if [[ -z $cxx || $cxx == *NOTFOUND ]] || ! command -v "$cxx" >/dev/null; then
+  echo "run_fuzz: clang++ not found: install clang-14 libclang-rt-14-dev (bash scripts/install-deps.sh)" >&2
+  exit 1
+fi
+cc=${cxx/clang++/clang}
+mkdir -p "$build"
+cmake -S "$src/tests/fuzz" -B "$build" -DCMAKE_C_COMPILER="$cc" -DCMAKE_CXX_COMPILER="$cxx" \
+  >"$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
+cmake --build "$build" -j 2 >"$build/build.log" 2>&1 || { tail -60 "$build/build.log"; exit 1; }
+fuzzer=$build/rockdem_fuzz_scene
+
+mkdir -p "$build/corpus"
+findings=$src/tests/fuzz/findings
+cp "$src"/scenes/*.toml "$src"/tests/bad_scenes/*.toml "$build/corpus/"
+find "$findings" -maxdepth 1 -type f ! -name README.md -exec cp {} "$build/corpus/" \;
+before=$(mktemp)
+trap 'rm -f "$before"' EXIT
+ls "$findings" >"$before"
+
 export ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
-"$fuzzer" -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1 \
-  corpus 2>&1 | tail -20
+status=0
+(cd "$build" && "$fuzzer" -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 -max_len=16384 \
+   -print_final_stats=1 -artifact_prefix="$findings/" corpus >fuzz.log 2>&1) || status=$?
+tail -25 "$build/fuzz.log"
+if [[ $status -ne 0 ]]; then
+  for f in $(ls "$findings" | grep -vxF -f "$before"); do
+    echo "run_fuzz: new finding $findings/$f (reproduce: $fuzzer $findings/$f):"
+    od -A d -c "$findings/$f" | head -40
+  done
+  echo "run_fuzz: the fuzzer failed (status $status)" >&2
+  exit 1
+fi
