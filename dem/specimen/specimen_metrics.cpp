@@ -22,8 +22,13 @@ namespace {
 // Area of the disc (centre 0, radius rho) in {x > a, y > b}. With G(x) = int_0^x sqrt(rho^2 - t^2) dt,
 // for a, b >= 0: Q = G(w) - G(a) - b (w - a), w = sqrt(rho^2 - b^2), when a^2 + b^2 < rho^2 (else 0);
 // a negative bound is reflected: Q(a, b) = S(b) - Q(-a, b), S(b) the area of {y > b}.
+// sqrt(rho^2 - x^2) as sqrt((rho - x)(rho + x)), and asin(x / rho) as atan2(x, that root): both stay
+// accurate near x = rho, where asin(x / rho) turns a rounding of 1e-16 in x / rho into 1e-8.
+double chord_half(double x, double rho) { return std::sqrt(std::max((rho - x) * (rho + x), 0.0)); }
 double primitive(double x, double rho) {
-  return 0.5 * (x * std::sqrt(std::max(rho * rho - x * x, 0.0)) + rho * rho * std::asin(std::clamp(x / rho, -1.0, 1.0)));
+  x = std::clamp(x, -rho, rho);
+  const double s = chord_half(x, rho);
+  return 0.5 * (x * s + rho * rho * std::atan2(x, s));
 }
 double half_plane_area(double a, double rho) { return 2.0 * (primitive(rho, rho) - primitive(a, rho)); }
 double quadrant_area(double a, double b, double rho) {
@@ -32,7 +37,7 @@ double quadrant_area(double a, double b, double rho) {
   if (a < 0.0) return half_plane_area(b, rho) - quadrant_area(-a, b, rho);
   if (b < 0.0) return half_plane_area(a, rho) - quadrant_area(a, -b, rho);
   if (a * a + b * b >= rho * rho) return 0.0;
-  const double w = std::sqrt(rho * rho - b * b);
+  const double w = chord_half(b, rho);
   return primitive(w, rho) - primitive(a, rho) - b * (w - a);
 }
 // Area of the disc in the rectangle [x0, x1] x [y0, y1] (coordinates relative to the centre).
@@ -49,7 +54,7 @@ struct Slice {
 double slice_area(double z, void* params) {
   const auto* s = static_cast<const Slice*>(params);
   const double dz = z - s->cz;
-  return disc_rectangle_area(std::sqrt(std::max(s->r * s->r - dz * dz, 0.0)), s->x0, s->x1, s->y0, s->y1);
+  return disc_rectangle_area(chord_half(dz, s->r), s->x0, s->x1, s->y0, s->y1);
 }
 
 }  // namespace
