@@ -6,6 +6,9 @@
 #  - configured on its own (cmake -S tests/fuzz): that small tree, the scene parser and what it links
 #    plus the harness, built with -fsanitize=fuzzer,address,undefined.
 if(NOT CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  if(ROCKDEM_SANITIZE)
+    return()  # the fuzz tree is instrumented itself; the release suite runs it
+  endif()
   set(ROCKDEM_FUZZ_SECONDS 60 CACHE STRING "Seconds robustness.fuzz_scene fuzzes the scene parser")
   find_program(ROCKDEM_FUZZ_CXX NAMES clang++-14 clang++)
   add_test(NAME robustness.fuzz_scene

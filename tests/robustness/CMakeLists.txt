@@ -1,13 +1,22 @@
 # Robustness (issue 8): bad input through the real commands, interrupted runs (kill -9, resume),
-# reproducibility, and the scene-parser fuzzer (optional, tests/fuzz).
+# reproducibility, and the scene-parser fuzzer (tests/fuzz, label fuzz).
 find_program(ROCKDEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+# Under ASan + UBSan a run of the small FCC scene costs about 60x its release CPU time (docs/architecture.md,
+# "Sanitizers"): the sanitize build gives these cases more time.
+if(ROCKDEM_SANITIZE)
+  set(cli_timeout 600)
+  set(run_timeout 1500)
+else()
+  set(cli_timeout 120)
+  set(run_timeout 300)
+endif()
 add_test(NAME robustness.bad_scenes_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_scenes_cli.sh $<TARGET_FILE:rockdem> ${PROJECT_SOURCE_DIR})
-set_tests_properties(robustness.bad_scenes_cli PROPERTIES LABELS unit TIMEOUT 120)
+set_tests_properties(robustness.bad_scenes_cli PROPERTIES LABELS unit TIMEOUT ${cli_timeout})
 foreach(case reproducible readable_after_kill resume)
   add_test(NAME robustness.${case}
            COMMAND ${ROCKDEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/run_robustness.py $<TARGET_FILE:rockdem>
                    ${PROJECT_SOURCE_DIR} ${case})
-  set_tests_properties(robustness.${case} PROPERTIES LABELS regression TIMEOUT 300)
+  set_tests_properties(robustness.${case} PROPERTIES LABELS regression TIMEOUT ${run_timeout})
 endforeach()
 add_subdirectory(${PROJECT_SOURCE_DIR}/tests/fuzz ${CMAKE_CURRENT_BINARY_DIR}/fuzz)

@@ -48,7 +48,10 @@ def start(out, *extra):
     return subprocess.Popen(cmd, env=ENV)
 
 
-def wait_for(pred, proc, timeout=60.0):
+# Returns as soon as pred() holds or the run ends; the limit only bounds a run that stalls. 240 s, not 60:
+# under ASan + UBSan (the sanitize stage of scripts/test.sh) on a loaded machine the first 20 flushed rows
+# took more than 60 s.
+def wait_for(pred, proc, timeout=240.0):
     t0 = time.time()
     while time.time() - t0 < timeout:
         if pred():
