@@ -9,10 +9,11 @@
 #     (halt_on_error; leak detection on). Two regression cases are left out of this stage (reason below).
 # Measured on the shared 2-core machine (load 4-5 from other jobs, everything at nice 19; both stages are
 # CPU-bound, so an idle 2-core CI machine needs less; docs/architecture.md, "Robustness"):
-#  - default suite (FEM off here): 138 s with -j2, robustness.fuzz_scene 64 s of it; the fuzz case's first
-#    run also configures and builds the clang tree: 213 s;
+#  - default suite (FEM off here): 138 s with -j2 (65 s at a quieter moment), robustness.fuzz_scene about
+#    62-75 s of it; the fuzz case's first run also configures and builds the clang tree: 213 s;
 #  - sanitize stage: build from scratch 1133 s, tests 1273 s (unit label 602 s of test time,
-#    the 3 regression cases 1437 s), so about 40 min in all here.
+#    the 3 regression cases 1437 s), so about 40 min in all here; the unit label alone took 229 s when
+#    the machine was quieter.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh

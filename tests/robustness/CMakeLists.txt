@@ -7,7 +7,7 @@ if(ROCKDEM_SANITIZE)
   set(cli_timeout 600)
   set(run_timeout 1500)
 else()
-  set(cli_timeout 120)
+  set(cli_timeout 300)  # 105 s seen on the loaded shared machine
   set(run_timeout 300)
 endif()
 add_test(NAME robustness.bad_scenes_cli
