@@ -7,7 +7,8 @@
 #     RelWithDebInfo, FEM and bench off, -Werror as everywhere) builds rockdem and the unit and regression
 #     test executables, and ctest runs the unit and regression labels; any sanitizer report fails the run
 #     (halt_on_error; leak detection on). Two regression cases are left out of this stage (reason below).
-# Measured on the shared 2-core machine (load 4-5 from other jobs, everything at nice 19; both stages are
+# A fresh clone on the idle 2-core machine (2026-12-14 20:33-20:57): 24 min in all, of which the sanitize
+# stage's build 554 s and tests 353 s. Earlier, on the shared machine (load 4-5 from other jobs, everything at nice 19; both stages are
 # CPU-bound, so an idle 2-core CI machine needs less; docs/architecture.md, "Robustness"):
 #  - default suite (FEM off here): 138 s with -j2 (65 s at a quieter moment), robustness.fuzz_scene about
 #    62-75 s of it; the fuzz case's first run also configures and builds the clang tree: 213 s;
