@@ -8,14 +8,14 @@
 Expected FR = 1 within FR_TOL; a cycle whose previous loading emitted no AE has no memory to show, so for it only
 the lower bound applies (AE must stay quiet up to the previous maximum).
 """
-import argparse, os, sys, time
+import os, sys, time
 
 import h5py
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "seed001_paper"))
-from v2case import quantity, rockdem_run, write_result  # noqa: E402
+from v2case import case_args, quantity, rockdem_run, write_result  # noqa: E402
 SCENE = os.path.join(HERE, "seed000_kaiser.toml")
 MONO = os.path.join(HERE, "seed000_monotonic.toml")
 # Quick: a 35 x 35 x 70 mm prism (234 spheres, D / width = 20 %); full: the 100 x 100 x 200 mm prism of seed 001.
@@ -41,12 +41,7 @@ def q(name, unit, ref, src, meas, err, tol, ok, t, kind=None):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--build", required=True)
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--mode", choices=["quick", "full"], default="quick")
-    a = ap.parse_args()
-    os.makedirs(a.out, exist_ok=True)
+    a = case_args()
     t_case = time.time()
     quantities, figures = [], []
     rc_m, sm, serm, tm = run(a.build, MONO, os.path.join(a.out, "monotonic"), MODES[a.mode])

@@ -8,14 +8,14 @@ D = 7 mm, platen 0.3 m/s), on which E and UCS are judged against the calibration
 calibration is rerun from a neutral start (up to 30 runs of the reduced specimen), then the paper's specimen
 (100 x 100 x 200 mm, 0.03 m/s) is run with the result; E and UCS of that run are predictions of the transfer.
 """
-import argparse, json, math, os, subprocess, sys, time
+import json, math, os, subprocess, sys, time
 
 import h5py
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from v2case import quantity, rockdem_run, write_result  # noqa: E402
+from v2case import case_args, quantity, rockdem_run, write_result  # noqa: E402
 
 SCENE = os.path.join(HERE, "seed001.toml")
 ON_FILE = os.path.join(HERE, "seed001_on_file.toml")
@@ -37,12 +37,7 @@ def peak_abs_angle(edges, counts):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--build", required=True)
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--mode", choices=["quick", "full"], default="quick")
-    a = ap.parse_args()
-    os.makedirs(a.out, exist_ok=True)
+    a = case_args()
     t_case = time.time()
     quantities, notes = [], []
     rdm = os.path.join(a.build, "bin", "rockdem")

@@ -5,9 +5,23 @@ A quantity with pass = None is reported, not judged (a prediction the paper give
 the paper does not report); the case passes when every judged quantity passes. Imported by the other cases as
 sys.path.insert(0, <validation>/seed001_paper).
 """
-import json, math, os, subprocess, time
+import argparse, json, math, os, subprocess, time
 
 SCHEMA_VERSION = 1
+
+
+def case_args(extra=None):
+    """The arguments of the case contract (validation/README.md): --build, --out (created), --mode quick|full;
+    `extra(parser)` may add a case's own."""
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--mode", choices=["quick", "full"], default="quick")
+    if extra:
+        extra(ap)
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    return a
 
 
 def quantity(name, unit, reference, source, measured, tolerance, run_time_s, error_kind="relative", judged=True, ok=None):

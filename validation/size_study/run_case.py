@@ -8,11 +8,11 @@ Rank r runs the runs i = r, r + size, r + 2 size, ... (in turn), each writing OU
 rank 0 then waits for every summary in the shared output folder, gathers them and writes result.json.
 So `mpirun -np N run_case.py ...` and a plain `run_case.py ...` produce the same result.
 """
-import argparse, json, math, os, subprocess, sys, time
+import json, math, os, subprocess, sys, time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "seed001_paper"))
-from v2case import quantity, write_result  # noqa: E402
+from v2case import case_args, quantity, write_result  # noqa: E402
 SCENE = os.path.join(os.path.dirname(HERE), "seed001_paper", "seed001.toml")
 PAPER = {"E": 42.5e9, "UCS": 185.5e6, "nu": 0.22}  # 001_*.txt size study, averages over D and samples
 MODES = {
@@ -51,12 +51,8 @@ def stats(v):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--build", required=True)
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--mode", choices=["quick", "full"], default="quick")
-    ap.add_argument("--wait", type=float, default=7200.0, help="s rank 0 waits for the other ranks' runs")
-    a = ap.parse_args()
+    a = case_args(lambda ap: ap.add_argument("--wait", type=float, default=7200.0,
+                                             help="s rank 0 waits for the other ranks' runs"))
     rank, size = rank_size()
     m = MODES[a.mode]
     runs = [(d, s) for d in m["diameters"] for s in m["seeds"]]

@@ -14,11 +14,11 @@ Expected outcomes, stated before running:
   dt_1.1_critical     numerics.fixed_dt = 1.1 x the baseline's critical step: refused, exit 2, message names the critical step
   safety_1.1          numerics.safety_factor = 1.1: the scene is refused, exit 2, message names the key
 """
-import argparse, os, sys, time
+import os, sys, time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "seed001_paper"))
-from v2case import quantity, rockdem_run, write_result  # noqa: E402
+from v2case import case_args, quantity, rockdem_run, write_result  # noqa: E402
 BASE = os.path.join(HERE, "base.toml")
 # Energy closure |W_boundary - (stored + dissipated + released)| / W_boundary at the end of the run. Velocity
 # Verlet conserves a shadow energy: its error is bounded and of order (omega dt)^2 / 8 relative; at the highest
@@ -45,12 +45,7 @@ def q(name, unit, ref, src, meas, tol, ok, t, kind="absolute"):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--build", required=True)
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--mode", choices=["quick", "full"], default="quick")
-    a = ap.parse_args()
-    os.makedirs(a.out, exist_ok=True)
+    a = case_args()
     t_case = time.time()
     quantities, notes, rows = [], [], []
     base = None

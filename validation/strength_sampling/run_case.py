@@ -6,13 +6,13 @@ sd 5 MPa, [0.5, 1.5] x mean). The driver bin/validation_strength_check (strength
 from its scene exactly as `rockdem run` does and applies dem/specimen/sample_statistics.h (GSL); this script
 repeats the KS statistic and the moments with numpy as an independent cross-check. See README.md.
 """
-import argparse, json, math, os, subprocess, sys, time
+import json, math, os, subprocess, sys, time
 
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "seed001_paper"))
-from v2case import quantity as _quantity, write_result  # noqa: E402
+from v2case import case_args, quantity as _quantity, write_result  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(HERE))
 ALPHA = 1e-3  # significance level: a correct sampler fails one check with probability 1e-3
 
@@ -54,12 +54,7 @@ def quantity(name, unit, ref, src, meas, err, tol, ok, t, kind=None):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--build", required=True)
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--mode", choices=["quick", "full"], default="quick")
-    a = ap.parse_args()
-    os.makedirs(a.out, exist_ok=True)
+    a = case_args()
     exe = os.path.join(a.build, "bin", "validation_strength_check")
     t_case = time.time()
     quantities, figures, notes = [], [], []
