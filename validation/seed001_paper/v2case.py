@@ -5,7 +5,10 @@ A quantity with pass = None is reported, not judged (a prediction the paper give
 the paper does not report); the case passes when every judged quantity passes. Imported by the other cases as
 sys.path.insert(0, <validation>/seed001_paper).
 """
-import argparse, json, math, os, subprocess, time
+import argparse, json, math, os, subprocess, sys, time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "report"))
+from vlib import clean_json  # noqa: E402  (NaN and infinities -> null: strict JSON)
 
 SCHEMA_VERSION = 1
 
@@ -47,24 +50,13 @@ def write_result(out, case, title, mode, t0, figures, quantities, notes, error=N
     doc = {"schema": SCHEMA_VERSION, "case": case, "title": title, "mode": mode, "run_time_s": time.time() - t0,
            "figures": figures, "quantities": quantities, "notes": notes, "error": error, "pass": ok}
     with open(os.path.join(out, "result.json"), "w") as f:
-        json.dump(_strict(doc), f, indent=1, default=float, allow_nan=False)
+        json.dump(clean_json(doc), f, indent=1, default=float, allow_nan=False)
     for q in quantities:
         tag = {True: "pass", False: "FAIL", None: "reported"}[q["pass"]]
         print(f"  [{tag:8s}] {q['name']}: measured {q['measured']}, reference {q['reference']}, error {q['error']}, tol {q['tolerance']}")
     print(f"{case}: {'pass' if ok else 'FAIL'} ({sum(1 for q in judged if q['pass'])}/{len(judged)} judged pass, "
           f"{len(quantities) - len(judged)} reported)")
     return 0 if ok else 1
-
-
-def _strict(v):
-    """NaN and infinities become null (strict JSON, as validation/report expects)."""
-    if isinstance(v, float) and not math.isfinite(v):
-        return None
-    if isinstance(v, dict):
-        return {k: _strict(x) for k, x in v.items()}
-    if isinstance(v, (list, tuple)):
-        return [_strict(x) for x in v]
-    return v
 
 
 def rockdem_run(build, scene, out, sets, extra=()):
