@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # README command 2 (what .ci/run runs): install what is missing, build, run the default CTest suite, then
 # the sanitize stage; non-zero on any failure.
-#  1. release build + `ctest --preset default` (unit, regression, fuzz labels; validation excluded). The
-#     fuzz label is robustness.fuzz_scene: a small clang tree of the scene parser, fuzzed 60 s.
+#  1. release build + `ctest --preset default` (unit, regression, fuzz labels; validation and fuzz_explore
+#     excluded). The fuzz label is robustness.fuzz_scene: a small clang tree of the scene parser, fed a
+#     fixed sequence of 150 000 inputs (fixed seed: the verdict does not depend on luck), about 50 s.
 #  2. sanitize stage (ROCKDEM_CI_SANITIZE=0 turns it off): the `sanitize` preset (ASan + UBSan,
 #     RelWithDebInfo, FEM and bench off, -Werror as everywhere) builds rockdem and the unit and regression
 #     test executables, and ctest runs the unit and regression labels; any sanitizer report fails the run

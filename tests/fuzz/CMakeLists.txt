@@ -9,14 +9,24 @@ if(NOT CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   if(ROCKDEM_SANITIZE)
     return()  # the fuzz tree is instrumented itself; the release suite runs it
   endif()
-  set(ROCKDEM_FUZZ_SECONDS 60 CACHE STRING "Seconds robustness.fuzz_scene fuzzes the scene parser")
+  # The default suite fuzzes a fixed sequence of inputs (fixed seed and count, fresh corpus): the same
+  # commit passes or fails the same way on every machine. 150 000 inputs take about 30 s here (5 000/s).
+  # The search for new findings is robustness.fuzz_scene_explore: random seed, a corpus that grows across
+  # runs, ROCKDEM_FUZZ_EXPLORE_SECONDS; run it with `ctest --preset fuzz-explore`.
+  set(ROCKDEM_FUZZ_RUNS 150000 CACHE STRING "Inputs robustness.fuzz_scene feeds the scene parser")
+  set(ROCKDEM_FUZZ_EXPLORE_SECONDS 600 CACHE STRING "Seconds robustness.fuzz_scene_explore fuzzes")
   find_program(ROCKDEM_FUZZ_CXX NAMES clang++-14 clang++)
   add_test(NAME robustness.fuzz_scene
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh ${PROJECT_SOURCE_DIR}
-                   ${CMAKE_BINARY_DIR}/fuzz-clang ${ROCKDEM_FUZZ_SECONDS} ${ROCKDEM_FUZZ_CXX})
+                   ${CMAKE_BINARY_DIR}/fuzz-clang runs ${ROCKDEM_FUZZ_RUNS} ${ROCKDEM_FUZZ_CXX})
+  add_test(NAME robustness.fuzz_scene_explore
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/fuzz-clang seconds ${ROCKDEM_FUZZ_EXPLORE_SECONDS} ${ROCKDEM_FUZZ_CXX})
   # Timeout: the first run configures and builds the clang tree (about 3 min on 2 loaded cores) before
-  # fuzzing; libFuzzer stops itself after ROCKDEM_FUZZ_SECONDS.
-  set_tests_properties(robustness.fuzz_scene PROPERTIES LABELS fuzz TIMEOUT 1200)
+  # fuzzing. Both share the clang tree, so they never run at once.
+  set_tests_properties(robustness.fuzz_scene PROPERTIES LABELS fuzz TIMEOUT 1200 RESOURCE_LOCK fuzz_clang_tree)
+  set_tests_properties(robustness.fuzz_scene_explore PROPERTIES LABELS fuzz_explore
+                       TIMEOUT 2400 RESOURCE_LOCK fuzz_clang_tree)
   return()
 endif()
 

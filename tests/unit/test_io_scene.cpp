@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -251,4 +252,51 @@ TEST(IoScene, InvalidUtf8IsRefusedBeforeTomlSeesIt) {
   EXPECT_NO_THROW(parse_scene(read(scene_path("default.toml")) + "\n# ρ in kg/m³, σ in Pa\n", "utf8.toml"));
   EXPECT_THROW(parse_scene(std::string("# \xC0\xAF\n"), "overlong.toml"), SceneError);
   EXPECT_THROW(parse_scene(std::string("# \xED\xA0\x80\n"), "surrogate.toml"), SceneError);
+}
+
+TEST(IoScene, NonAsciiTextKeepsItsTomlMeaning) {
+  // toml++ 3.3 reaches undefined behaviour on many non-ASCII characters outside strings, and its value scan
+  // can run into a string (tests/fuzz/findings/toml_unreachable_value_scan_into_string.toml), so the scene
+  // is handed to it as pure ASCII (io/scene.cpp, ascii_toml). That must not change what a scene means: the
+  // same directory name, written as a basic, a literal, a multi-line basic and a multi-line literal string,
+  // with the non-ASCII characters µ (2 bytes), 岩 (3 bytes) and 𝜎 (4 bytes) and the TOML specials \ and ".
+  // default.toml with its output directory line replaced by the text under test.
+  const std::string base = read(scene_path("default.toml"));
+  const auto dir = base.find("directory = \"results/default\"\n");
+  ASSERT_NE(dir, std::string::npos);
+  const auto with = [&](const std::string& line) {
+    return base.substr(0, dir) + line + base.substr(base.find('\n', dir) + 1);
+  };
+  const std::string want = "r\xC2\xB5" "x\\y\"\xE5\xB2\xA9\xF0\x9D\x9C\x8E";  // rµx\y"岩𝜎
+  const std::vector<std::string> spellings = {
+      "directory = \"r\xC2\xB5x\\\\y\\\"\xE5\xB2\xA9\xF0\x9D\x9C\x8E\"  # µ in a comment\n",
+      "directory = 'r\xC2\xB5x\\y\"\xE5\xB2\xA9\xF0\x9D\x9C\x8E'\n",
+      "directory = \"\"\"\nr\xC2\xB5x\\\\y\"\xE5\xB2\xA9\\\n    \xF0\x9D\x9C\x8E\"\"\"\n",  // line-ending backslash
+      "directory = '''\nr\xC2\xB5x\\y\"\xE5\xB2\xA9\xF0\x9D\x9C\x8E'''\n",
+  };
+  for (const auto& spelling : spellings)
+    EXPECT_EQ(parse_scene(with(spelling), "utf8.toml").output.directory, want) << spelling;
+  // A multi-line literal string may end in one or two quotes of its own.
+  EXPECT_EQ(parse_scene(with("directory = '''a\xC2\xB5'''''\n"), "q.toml").output.directory, "a\xC2\xB5''");
+
+  const auto where = [](const std::string& text) -> std::pair<int, int> {
+    try {
+      parse_scene(text, "bad.toml");
+    } catch (const SceneError& e) {
+      return {e.line(), e.column()};
+    }
+    return {0, 0};
+  };
+  // Outside strings and comments TOML allows no non-ASCII character: refused where it stands (line 2,
+  // column 6, counted in characters), also when it follows a value or comes after a string.
+  EXPECT_EQ(where("a = 1\nb = 7\xC2\xB5m\n"), std::make_pair(2, 6));
+  EXPECT_EQ(where("w = \"\xC2\xB5\" \xC2\xB5\n"), std::make_pair(1, 9));
+  // The fuzzer's input: a number runs into a string holding U+021A. Invalid TOML, reported, no UB.
+  EXPECT_NE(where("w =1\"\xC8\x9Atc/hose\"  # 7-rror\n").first, 0);
+  // A TOML error after non-ASCII text on the same line is reported at the scene's column, not at the
+  // column of the escaped text toml++ saw: `x` is character 19 of `directory = "µµµ" x`.
+  EXPECT_EQ(where(with("directory = \"\xC2\xB5\xC2\xB5\xC2\xB5\" x\n")).second, 19);
+  // An unknown key after a multi-byte comment line keeps its line and column.
+  const int lines = static_cast<int>(std::count(base.begin(), base.end(), '\n'));
+  EXPECT_EQ(where(base + "# \xC2\xB5\xC2\xB5\n  'typ\xC2\xB5' = 1\n"), std::make_pair(lines + 2, 3));
 }
