@@ -152,6 +152,9 @@ void add_bench_command(CLI::App& app) {
       q = p;
       q.contact.friction = 0.0;
       others.push_back(run_variant("frictionless", bonded, q, *steps, *repeats));
+      q = p;
+      q.integration.fused_bonds = false;  // the bond law's own pass and output records (before 2026-12-14)
+      others.push_back(run_variant("separate_bond_pass", bonded, q, *steps, *repeats));
       others.push_back(run_variant("no_bonds", *lattice ? lattice_specimen(false, *side) : without_bonds(bonded), p, *steps, *repeats));
     }
     Simulation probe(bonded, p);

@@ -120,7 +120,9 @@ void Simulation::restore_state(const std::vector<std::uint8_t>& blob) {
   wcsr_start_.assign(n + 1, 0);
   for (std::size_t k = 0; k < wc_.size(); ++k) ++wcsr_start_[wc_.p[k] + 1];
   for (std::size_t k = 0; k < n; ++k) wcsr_start_[k + 1] += wcsr_start_[k];
+  c_.bond.resize(c_.size());
   build_contact_csr();
+  map_bonds_to_contacts();
   csum_.resize(chunk_count(c_.size()));
   wsum_.resize(chunk_count(wc_.size(), 64));
 }

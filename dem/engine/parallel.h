@@ -16,10 +16,16 @@ inline std::size_t chunk_count(std::size_t n, std::size_t grain = 256) {
   return std::clamp<std::size_t>((n + grain - 1) / grain, 1, 512);
 }
 
+// One thread, or a range too short to share: a plain loop. (An `omp parallel if (false)` region still
+// enters libgomp, which sets up a team of one on every call.)
 template <class F>
 void parallel_chunks(std::size_t n, std::size_t chunks, int threads, F&& f) {
+  if (threads <= 1 || n <= 512) {
+    for (std::size_t c = 0; c < chunks; ++c) f(c, n * c / chunks, n * (c + 1) / chunks);
+    return;
+  }
   const long nc = static_cast<long>(chunks);
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1 && n > 512)
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (long c = 0; c < nc; ++c) {
     const std::size_t uc = static_cast<std::size_t>(c);
     f(uc, n * uc / chunks, n * (uc + 1) / chunks);

@@ -51,6 +51,8 @@ struct IntegrationParams {
   double max_speed = 0.0;          // blow-up bound, m/s; 0: a particle may move at most 5 % of the
                                    // smallest radius per step (speed bound 0.05 R_min / dt)
   bool track_energy = true;        // accumulate dissipation and boundary work every step
+  bool fused_bonds = true;         // parallel bonds in the contact pass (one pass and one output record per
+                                   // pair); false: the bond law's own pass (the reference path, tests)
 };
 
 struct SimulationParams {

@@ -177,6 +177,9 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
     bcsr_[fill_[B.b[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
   }
   bsum_.resize(chunk_count(nb));
+  // The fused pass hard-codes the parallel bond's step (model/parallel_bond.h); another bond law would
+  // run in its own pass.
+  fused_ = ip.fused_bonds && nb > 0 && bond_law_->name() == "parallel_bond";
   events_.reserve(nb);  // every bond breaks at most once: no allocation in the time loop
   csum_.reserve(512);  // the most chunks a range is cut into (parallel.h)
   wsum_.reserve(512);
@@ -320,6 +323,7 @@ void Simulation::rebuild() {
   const std::size_t n = p_.size();
   // Sphere-sphere candidates, carrying the shear history of continuing contacts (both lists sorted).
   cells_.pairs(p_.x, p_.r, skin_, threads_, new_i_, new_j_);
+  if (fused_) add_bonded_pairs();
   std::swap(c_, c_old_);
   c_.resize(new_i_.size());
   std::size_t o = 0;
@@ -361,6 +365,7 @@ void Simulation::rebuild() {
     wcsr_start_[k + 1] = static_cast<std::uint32_t>(wc_.size());
   }
   build_contact_csr();
+  map_bonds_to_contacts();
   csum_.resize(chunk_count(c_.size()));
   wsum_.resize(chunk_count(wc_.size(), 64));
   p_.x_ref = p_.x;  // same size: no allocation
@@ -378,6 +383,57 @@ void Simulation::rebuild() {
     throw TimeStepError(fmt::format("at step {}: the contacts now present make the critical time step {:.6g} s, "
                                     "below the time step {:.6g} s; lower dt or use adapt_dt",
                                     step_, dt_crit_, dt_));
+  }
+}
+
+// With bonds in the contact pass, every intact bond's pair must be a candidate, also one whose gap has
+// grown beyond the skin: the candidates (sorted) and the intact bonds (sorted by (a, b)) are merged.
+void Simulation::add_bonded_pairs() {
+  const std::size_t nc = new_i_.size(), nb = bonds_.size();
+  std::size_t missing = 0;
+  for (std::size_t k = 0, o = 0; k < nb; ++k) {
+    if (bonds_.broken[k] != kIntact) continue;
+    const std::uint32_t a = bonds_.a[k], b = bonds_.b[k];
+    while (o < nc && (new_i_[o] < a || (new_i_[o] == a && new_j_[o] < b))) ++o;
+    if (!(o < nc && new_i_[o] == a && new_j_[o] == b)) ++missing;
+  }
+  if (missing == 0) return;
+  merged_i_.clear();
+  merged_j_.clear();
+  reserve_headroom(merged_i_, nc + missing);
+  reserve_headroom(merged_j_, nc + missing);
+  std::size_t o = 0;
+  for (std::size_t k = 0; k < nb; ++k) {
+    if (bonds_.broken[k] != kIntact) continue;
+    const std::uint32_t a = bonds_.a[k], b = bonds_.b[k];
+    for (; o < nc && (new_i_[o] < a || (new_i_[o] == a && new_j_[o] < b)); ++o) {
+      merged_i_.push_back(new_i_[o]);
+      merged_j_.push_back(new_j_[o]);
+    }
+    if (o < nc && new_i_[o] == a && new_j_[o] == b) continue;  // already a candidate (copied next)
+    merged_i_.push_back(a);
+    merged_j_.push_back(b);
+  }
+  for (; o < nc; ++o) {
+    merged_i_.push_back(new_i_[o]);
+    merged_j_.push_back(new_j_[o]);
+  }
+  std::swap(new_i_, merged_i_);
+  std::swap(new_j_, merged_j_);
+}
+
+// PairContacts::bond: the intact bond of each pair (both lists sorted by (i, j)), when bonds run in the
+// contact pass; kNoBond everywhere otherwise.
+void Simulation::map_bonds_to_contacts() {
+  const std::size_t nc = c_.size(), nb = bonds_.size();
+  std::fill(c_.bond.begin(), c_.bond.end(), PairContacts::kNoBond);
+  if (!fused_) return;
+  for (std::size_t k = 0, o = 0; k < nb; ++k) {
+    if (bonds_.broken[k] != kIntact) continue;
+    const std::uint32_t a = bonds_.a[k], b = bonds_.b[k];
+    while (o < nc && (c_.i[o] < a || (c_.i[o] == a && c_.j[o] < b))) ++o;
+    if (o < nc && c_.i[o] == a && c_.j[o] == b) c_.bond[o] = static_cast<std::uint32_t>(k);
+    else throw std::logic_error(fmt::format("bond {}-{} is not in the contact list", p_.id[a], p_.id[b]));
   }
 }
 
@@ -417,6 +473,10 @@ void Simulation::update_critical_dt() {
   const double shear_pp = mu > 0.0 ? 1.0 : 0.0;
   for (std::size_t k = 0; k < c_.size(); ++k) {
     const std::uint32_t i = c_.i[k], j = c_.j[k];
+    if (c_.bond[k] != PairContacts::kNoBond) {  // a bonded pair beyond the skin is no contact candidate
+      const double cut = p_.r[i] + p_.r[j] + skin_;  // (the cell list's test, neighbor_search.cpp)
+      if (!((p_.x[j] - p_.x[i]).squaredNorm() < cut * cut)) continue;
+    }
     const auto s = contact_law_->stiffness(p_.r[i], p_.r[j]);
     ktr_[i] += s.kn;
     ktr_[j] += s.kn;
@@ -460,25 +520,29 @@ void Simulation::update_critical_dt() {
 // and bond chunks (contiguous blocks: the same region of the specimen as in the gather, see parallel.h);
 // each chunk writes only its own outputs and partial sums.
 void Simulation::compute_forces() {
-  const ContactStepInfo ci{dt_, params_.integration.rotation, params_.integration.track_energy};
+  ContactStepInfo ci{dt_, params_.integration.rotation, params_.integration.track_energy};
+  const bool fused = fused_ && bonds_.intact > 0;
+  if (fused) {
+    ci.bonds = &bonds_;
+    ci.bond_inv_kappa = 1.0 / params_.bond.stiffness_ratio;
+  }
   const BondStepInfo bi{dt_, params_.integration.rotation};
   const std::size_t ncc = csum_.size();
   const std::size_t nwc = wc_.p.empty() ? 0 : wsum_.size();
-  const std::size_t nbc = bonds_.intact > 0 ? bsum_.size() : 0;
+  const std::size_t nbc = bonds_.intact > 0 && !fused ? bsum_.size() : 0;
   const std::size_t nc = c_.size(), nw = wc_.size(), nb = bonds_.size();
   const auto block = [](std::size_t chunks, std::size_t t, std::size_t nt) {
     return std::pair{chunks * t / nt, chunks * (t + 1) / nt};
   };
-#pragma omp parallel num_threads(threads_) if (threads_ > 1 && ncc + nwc + nbc > 4)
-  {
-    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+  // Thread t of nt takes a contiguous block of the chunks of each list (see parallel.h).
+  const auto work = [&](std::size_t t, std::size_t nt) {
     const auto [cb, ce] = block(ncc, t, nt);
     for (std::size_t c = cb; c < ce; ++c) {
       ContactDissipation d;
       contact_law_->pairs(p_, c_, nc * c / ncc, nc * (c + 1) / ncc, ci, d);
       csum_[c].dashpot = d.dashpot;
       csum_[c].friction = d.friction;
+      csum_[c].failed = d.bonds_failed;
     }
     const auto [wb, we] = block(nwc, t, nt);
     for (std::size_t c = wb; c < we; ++c) {
@@ -490,8 +554,14 @@ void Simulation::compute_forces() {
     const auto [bb, be] = block(nbc, t, nt);
     for (std::size_t c = bb; c < be; ++c)
       bsum_[c].failed = bond_law_->compute(p_, bonds_, nb * c / nbc, nb * (c + 1) / nbc, bi);
+  };
+  if (threads_ > 1 && ncc + nwc + nbc > 4) {
+#pragma omp parallel num_threads(threads_)
+    work(static_cast<std::size_t>(omp_get_thread_num()), static_cast<std::size_t>(omp_get_num_threads()));
+  } else {
+    work(0, 1);  // no OpenMP region at all (parallel.h)
   }
-  if (nbc > 0) process_breaks();
+  if (nbc > 0 || fused) process_breaks(fused);
   if (params_.integration.track_energy) {
     for (const auto& s : csum_) {
       e_dashpot_ += s.dashpot;
@@ -504,11 +574,19 @@ void Simulation::compute_forces() {
   }
 }
 
-// Record and remove the bonds that failed this step, in bond order (deterministic).
-void Simulation::process_breaks() {
-  const std::size_t nb = bonds_.size(), chunks = bsum_.size();
+// Record and remove the bonds that failed this step, in bond order (deterministic). The bond pass counts
+// failures per bond chunk; the fused pass per contact chunk, and then all bonds are scanned.
+void Simulation::process_breaks(bool fused) {
+  const std::size_t nb = bonds_.size();
+  std::size_t chunks = bsum_.size();
+  if (fused) {
+    std::size_t failed = 0;
+    for (const auto& cs : csum_) failed += cs.failed;
+    if (failed == 0) return;
+    chunks = 1;
+  }
   for (std::size_t c = 0; c < chunks; ++c) {
-    if (bsum_[c].failed == 0) continue;
+    if (!fused && bsum_[c].failed == 0) continue;
     for (std::size_t k = nb * c / chunks; k < nb * (c + 1) / chunks; ++k) {
       if (bonds_.broken[k] != kNewlyBroken) continue;
       const std::uint32_t a = bonds_.a[k], b = bonds_.b[k];
@@ -572,7 +650,7 @@ void Simulation::gather_kick(bool kick, bool drift_next) {
   // Blow-up bound: the given speed, or no particle moving more than 5 % of the smallest radius per step.
   const double bound = max_speed_ > 0.0 ? max_speed_ : 0.05 * rmin_ / dt_;
   const std::size_t n = p_.size();
-  const bool has_bonds = !bonds_.ft.empty();
+  const bool has_bonds = !bonds_.ft.empty() && !fused_;  // fused: bond forces are in the contact records
   const double* cft = c_.ft.empty() ? nullptr : c_.ft[0].data();
   const double* bft = bonds_.ft.empty() ? nullptr : bonds_.ft[0].data();
   const std::uint32_t* ccsr = ccsr_.data();
@@ -765,7 +843,13 @@ double Simulation::unbalanced_force_ratio() const {
     }
   for (std::size_t k = 0; k < c_.size(); ++k)
     if (c_.touching[k]) {
-      csum += c_.force_on_i(k).norm();
+      Vec3 f = c_.force_on_i(k);
+      if (const std::uint32_t b = c_.bond[k]; b != PairContacts::kNoBond && bonds_.broken[b] == kIntact) {
+        // The record holds contact and bond: add back the bond's force on i, -(Fn n + Fs).
+        const Vec3 n = (p_.x[c_.j[k]] - p_.x[c_.i[k]]).normalized();
+        f += bonds_.fn[b] * n + bonds_.fs[b];
+      }
+      csum += f.norm();
       ++nc;
     }
   for (std::size_t k = 0; k < wc_.size(); ++k)
@@ -775,7 +859,8 @@ double Simulation::unbalanced_force_ratio() const {
     }
   for (std::size_t k = 0; k < bonds_.size(); ++k)
     if (bonds_.broken[k] == kIntact) {
-      csum += bonds_.force_on_a(k).norm();
+      // |Fn n + Fs| with Fs normal to n (the bond's own output record is not written in the fused pass).
+      csum += std::sqrt(bonds_.fn[k] * bonds_.fn[k] + bonds_.fs[k].squaredNorm());
       ++nc;
     }
   if (nf == 0 || nc == 0 || csum == 0.0) return 0.0;

@@ -88,6 +88,7 @@ class Simulation {
   std::uint32_t broken_bond_count(std::size_t k) const { return p_.broken[k]; }
   std::uint32_t contact_count(std::size_t k) const;  // touching sphere-sphere and sphere-wall contacts
   std::uint32_t bond_count(std::size_t k) const;     // intact bonds of particle k
+  bool fused_bonds() const { return fused_; }        // bonds run in the contact pass (IntegrationParams)
   const ParticleStore& particles() const { return p_; }
 
   void set_radius(std::size_t k, double r);  // mass and inertia follow from the density (genesis)
@@ -143,7 +144,9 @@ class Simulation {
   void rebuild();
   void build_contact_csr();
   void compute_forces();
-  void process_breaks();
+  void process_breaks(bool fused);
+  void add_bonded_pairs();
+  void map_bonds_to_contacts();
   void gather_kick(bool kick, bool drift_next);
   double kick_drift_one(std::size_t k, double hdt, double dt, bool rot);
   void update_critical_dt();
@@ -179,7 +182,7 @@ class Simulation {
   std::vector<std::uint32_t> bcsr_start_, bcsr_;
   std::vector<std::uint32_t> wcsr_start_;
   CellList cells_;
-  std::vector<std::uint32_t> new_i_, new_j_, fill_;
+  std::vector<std::uint32_t> new_i_, new_j_, merged_i_, merged_j_, fill_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> by_id_;  // (id, storage index), sorted
 
   // deterministic per-chunk partial sums
@@ -189,6 +192,7 @@ class Simulation {
     std::int64_t bad = -1;
   };
   std::vector<ChunkSums> csum_, wsum_, bsum_, psum_;
+  bool fused_ = false;  // parallel bonds run in the contact pass (IntegrationParams::fused_bonds)
   std::vector<double> ktr_, krot_;
 
   // energy accumulators

@@ -44,14 +44,18 @@ struct PairContacts {
   std::vector<Vec3> ft;
   const Vec3& force_on_i(std::size_t k) const { return ft[4 * k]; }
   std::vector<std::uint8_t> touching;
+  // The parallel bond of the pair (index in BondStore), or kNoBond. Set by the engine when bonds run in
+  // the contact pass: then every intact bond's pair is in the list, and ft holds contact and bond together.
+  std::vector<std::uint32_t> bond;
+  static constexpr std::uint32_t kNoBond = 0xFFFFFFFFu;
   std::size_t size() const { return i.size(); }
   void reserve(std::size_t n) {
     reserve_headroom(i, n); reserve_headroom(j, n); reserve_headroom(hist, n); reserve_headroom(ft, 4 * n);
-    reserve_headroom(touching, n);
+    reserve_headroom(touching, n); reserve_headroom(bond, n);
   }
   void resize(std::size_t n) {
     reserve(n);
-    i.resize(n); j.resize(n); hist.resize(n); ft.resize(4 * n); touching.resize(n);
+    i.resize(n); j.resize(n); hist.resize(n); ft.resize(4 * n); touching.resize(n); bond.resize(n);
   }
 };
 

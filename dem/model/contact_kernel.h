@@ -11,43 +11,25 @@
 //     Vec3 shear_force(const Vec3& hist, const Pair&) const;          // elastic shear force on j
 //     void set_shear_force(Vec3& hist, const Vec3& fs, const Pair&) const;  // after a slip
 //   };
-// Template flags make a scene pay only for what it uses: Shear (mu > 0), Slip (mu finite), Rot (rotation).
+// Template flags make a scene pay only for what it uses: Shear (mu > 0), Slip (mu finite), Rot (rotation),
+// Bonded (parallel bonds in the same pass, see pair_loop).
 // The friction coefficient is an argument of the kernel: the law's mu for sphere-sphere contacts, the
 // wall's own (Wall::contact_friction) for sphere-wall contacts.
 #include <cmath>
 
 #include "model/contact_law.h"
+#include "model/frame_rotation.h"
+#include "model/parallel_bond.h"
 
 namespace rockdem::kernel {
 
-// The rotation of a contact's frame over one step, applied to its tangential vectors (shear history,
-// bond shear force and bending moment): the rotation that takes the previous normal to the current
-// normal n, n x (relative velocity of the centres) dt / distance (the step's exact chord, since the
-// centres moved by v(n+1/2) dt), combined with the spin phi about n (the mean spin of the two bodies
-// about n times dt), as one small rotation vector omega, applied to second order,
-// u' = u + omega x u + (omega x (omega x u)) / 2, so that the length of u is kept to O(|omega|^4) as in
-// PFC's rotation of the incremental shear quantities (Potyondy & Cundall 2004); a final projection
-// keeps u in the tangent plane against rounding. A step turns a contact by far less than 1e-3 rad.
-struct FrameRotation {
-  Vec3 omega, n;  // rotation vector of the step and the new normal
-  // dn_dt: n x (v_j - v_i) dt / distance (zero for a wall); spin: phi.
-  FrameRotation(const Vec3& dn_dt, const Vec3& n1, double spin) : omega(dn_dt + spin * n1), n(n1) {}
-  // The second-order term changes |u| by |omega|^2 / 2 relative: below 1e-14 when |omega| < 1e-7 rad
-  // (a typical step turns a contact by 1e-9 rad), so it is only evaluated for faster rotations.
-  void apply(Vec3& u) const {
-    const Vec3 ou = omega.cross(u);
-    u += ou;
-    if (omega.squaredNorm() > 1e-14) u += 0.5 * omega.cross(ou);
-    u -= u.dot(n) * n;
-  }
-};
 
 // Shear and normal response of one touching contact, given its kinematics. Returns the force on body j
 // (the second body; the wall for sphere-wall contacts is body i). vrel: velocity of j relative to i at
-// the contact point. phi: frame spin angle about n this step.
+// the contact point. rot: the rotation of the contact frame this step.
 template <class Law, bool Shear, bool Slip>
 [[gnu::always_inline]] inline Vec3 contact_force(const Law& law, double mu, const typename Law::Pair& pc, double delta, const Vec3& n,
-                          const Vec3& vrel, const Vec3& turn, double phi, Vec3& hist, bool was_touching, double dt,
+                          const Vec3& vrel, const FrameRotation& rot, Vec3& hist, bool was_touching, double dt,
                           bool energy, ContactDissipation& diss) {
   const double vn = vrel.dot(n);
   const double fe = law.normal_force(pc, delta);
@@ -58,7 +40,7 @@ template <class Law, bool Shear, bool Slip>
   if constexpr (Shear) {
     const Vec3 vt = vrel - vn * n;
     if (was_touching) {
-      FrameRotation(turn, n, phi).apply(hist);
+      rot.apply(hist);
     } else {
       hist.setZero();
     }
@@ -88,7 +70,11 @@ template <class Law, bool Shear, bool Slip>
   return fj;
 }
 
-template <class Law, bool Shear, bool Slip, bool Rot>
+// Sphere-sphere contacts [begin, end). With Bonded, also the parallel bond of each pair that has one
+// (info.bonds, PairContacts::bond; model/parallel_bond.h): contact and bond share the pair's kinematics
+// (the contact point of the overlap and the bond centre of the gap are the same point, r_i - delta / 2
+// from i) and one output record, so a bonded pair costs one pass and the gather reads one record.
+template <class Law, bool Shear, bool Slip, bool Rot, bool Bonded>
 void pair_loop(const Law& law, const ParticleStore& p, PairContacts& c, std::size_t begin, std::size_t end,
                const ContactStepInfo& info, ContactDissipation& diss) {
   const Vec3* x = p.x.data();
@@ -97,18 +83,27 @@ void pair_loop(const Law& law, const ParticleStore& p, PairContacts& c, std::siz
   const double* r = p.r.data();
   const double* m = p.m.data();
   const double dt = info.dt;
+  BondStore* bonds = info.bonds;
   for (std::size_t k = begin; k < end; ++k) {
     const std::uint32_t i = c.i[k], j = c.j[k];
     const Vec3 d = x[j] - x[i];
     const double dist2 = d.squaredNorm();
     const double rsum = r[i] + r[j];
-    if (dist2 >= rsum * rsum) {
+    std::uint32_t bk = PairContacts::kNoBond;
+    if constexpr (Bonded) {
+      bk = c.bond[k];
+      if (bk != PairContacts::kNoBond && bonds->broken[bk] != kIntact) bk = PairContacts::kNoBond;
+    }
+    const bool touch = dist2 < rsum * rsum;
+    if (!touch) {
       if (c.touching[k]) {
         c.touching[k] = 0;
-        for (int q = 0; q < 4; ++q) c.ft[4 * k + q].setZero();
         c.hist[k].setZero();
+        if (bk == PairContacts::kNoBond)
+          for (int q = 0; q < 4; ++q) c.ft[4 * k + q].setZero();
       }
-      continue;
+      // No bond and no contact: the record is zero (cleared when the contact ended or the bond failed).
+      if (bk == PairContacts::kNoBond) continue;
     }
     const double dist = std::sqrt(dist2);
     const double inv_dist = 1.0 / dist;
@@ -117,25 +112,43 @@ void pair_loop(const Law& law, const ParticleStore& p, PairContacts& c, std::siz
     // Contact point in the middle of the overlap: arms li n from i and -lj n from j.
     const double li = r[i] - 0.5 * delta, lj = dist - li;
     const Vec3 vc = v[j] - v[i];
-    const Vec3 turn = n.cross(vc) * (dt * inv_dist);
     Vec3 vrel = vc;
     double phi = 0.0;
     if constexpr (Rot) {
       vrel += n.cross(lj * w[j] + li * w[i]);  // w_j x (-lj n) - w_i x (li n)
       phi = 0.5 * (w[i] + w[j]).dot(n) * dt;
     }
-    const double mstar = m[i] * m[j] / (m[i] + m[j]);
-    // D = mean diameter of the pair (seed 001: Kn = pi D E / 4); R* = Ri Rj / (Ri + Rj).
-    const auto pc = law.pair(rsum, r[i] * r[j] / rsum, mstar, delta, false);
-    const Vec3 fj = contact_force<Law, Shear, Slip>(law, law.mu, pc, delta, n, vrel, turn, phi, c.hist[k],
-                                                    c.touching[k] != 0, dt, info.energy, diss);
-    c.touching[k] = 1;
+    const FrameRotation rot(n.cross(vc) * (dt * inv_dist), n, phi);
+    Vec3 fj = Vec3::Zero(), mj = Vec3::Zero();  // force and moment on j
+    if (touch) {
+      const double mstar = m[i] * m[j] / (m[i] + m[j]);
+      // D = mean diameter of the pair (seed 001: Kn = pi D E / 4); R* = Ri Rj / (Ri + Rj).
+      const auto pc = law.pair(rsum, r[i] * r[j] / rsum, mstar, delta, false);
+      fj = contact_force<Law, Shear, Slip>(law, law.mu, pc, delta, n, vrel, rot, c.hist[k], c.touching[k] != 0,
+                                           dt, info.energy, diss);
+      c.touching[k] = 1;
+    }
+    if constexpr (Bonded) {
+      if (bk != PairContacts::kNoBond) {
+        const double vn = vrel.dot(n);
+        const Vec3 vt = vrel - vn * n;
+        const Vec3 dth = Rot ? Vec3((w[j] - w[i]) * dt) : Vec3::Zero();
+        Vec3 fb, mb;
+        if (parallel_bond_step<Rot>(*bonds, bk, n, vn, vt, rot, dth, dt, info.bond_inv_kappa, fb, mb)) {
+          fj += fb;
+          if constexpr (Rot) mj = mb;
+        } else {
+          bonds->broken[bk] = kNewlyBroken;
+          ++diss.bonds_failed;
+        }
+      }
+    }
     c.ft[4 * k] = -fj;
     c.ft[4 * k + 2] = fj;
     if constexpr (Rot) {
-      const Vec3 nxf = n.cross(fj);
-      c.ft[4 * k + 1] = -li * nxf;  // (li n) x (-fj)
-      c.ft[4 * k + 3] = -lj * nxf;  // (-lj n) x fj
+      const Vec3 nxf = n.cross(fj);   // the normal part has no lever
+      c.ft[4 * k + 1] = -li * nxf - mj;  // (li n) x (-fj) - mj
+      c.ft[4 * k + 3] = -lj * nxf + mj;  // (-lj n) x fj + mj
     }
   }
 }
@@ -170,7 +183,7 @@ void wall_loop(const Law& law, const ParticleStore& p, const std::vector<Wall>& 
     // Ball-wall: D = the ball's diameter, R* = R, m* = m.
     const auto pc = law.pair(2.0 * p.r[i], p.r[i], p.m[i], delta, true);
     const Vec3 fj = contact_force<Law, Shear, Slip>(law, wl.contact_friction(law.mu), pc, delta, n, vrel,
-                                                    Vec3::Zero(), phi, c.hist[k],
+                                                    FrameRotation(Vec3::Zero(), n, phi), c.hist[k],
                                                     c.touching[k] != 0, dt, info.energy, diss);
     c.touching[k] = 1;
     c.f[k] = fj;
@@ -179,20 +192,27 @@ void wall_loop(const Law& law, const ParticleStore& p, const std::vector<Wall>& 
 }
 
 // Pick the template instance for the scene's flags (pay only for what is used).
+template <class Law, bool Bonded>
+void dispatch_pair_flags(const Law& law, const ParticleStore& p, PairContacts& c, std::size_t b, std::size_t e,
+                         const ContactStepInfo& info, ContactDissipation& diss) {
+  const bool shear = law.mu > 0.0, slip = std::isfinite(law.mu);
+  if (!shear) {
+    if (info.rotation) pair_loop<Law, false, false, true, Bonded>(law, p, c, b, e, info, diss);
+    else pair_loop<Law, false, false, false, Bonded>(law, p, c, b, e, info, diss);
+  } else if (slip) {
+    if (info.rotation) pair_loop<Law, true, true, true, Bonded>(law, p, c, b, e, info, diss);
+    else pair_loop<Law, true, true, false, Bonded>(law, p, c, b, e, info, diss);
+  } else {
+    if (info.rotation) pair_loop<Law, true, false, true, Bonded>(law, p, c, b, e, info, diss);
+    else pair_loop<Law, true, false, false, Bonded>(law, p, c, b, e, info, diss);
+  }
+}
+
 template <class Law>
 void dispatch_pairs(const Law& law, const ParticleStore& p, PairContacts& c, std::size_t b, std::size_t e,
                     const ContactStepInfo& info, ContactDissipation& diss) {
-  const bool shear = law.mu > 0.0, slip = std::isfinite(law.mu);
-  if (!shear) {
-    if (info.rotation) pair_loop<Law, false, false, true>(law, p, c, b, e, info, diss);
-    else pair_loop<Law, false, false, false>(law, p, c, b, e, info, diss);
-  } else if (slip) {
-    if (info.rotation) pair_loop<Law, true, true, true>(law, p, c, b, e, info, diss);
-    else pair_loop<Law, true, true, false>(law, p, c, b, e, info, diss);
-  } else {
-    if (info.rotation) pair_loop<Law, true, false, true>(law, p, c, b, e, info, diss);
-    else pair_loop<Law, true, false, false>(law, p, c, b, e, info, diss);
-  }
+  if (info.bonds) dispatch_pair_flags<Law, true>(law, p, c, b, e, info, diss);
+  else dispatch_pair_flags<Law, false>(law, p, c, b, e, info, diss);
 }
 
 template <class Law>

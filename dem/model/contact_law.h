@@ -19,12 +19,18 @@ struct ContactStepInfo {
   double dt = 0.0;
   bool rotation = true;
   bool energy = true;  // accumulate dissipation
+  // Parallel bonds updated in the same pass as the contacts of their pairs (PairContacts::bond), or
+  // null: the bonds have their own pass (BondLaw::compute) or there are none.
+  BondStore* bonds = nullptr;
+  double bond_inv_kappa = 1.0;  // ks-bar / kn-bar of the parallel bonds
 };
 
-// Energy dissipated by one range of contacts during one step (J).
+// Energy dissipated by one range of contacts during one step (J), and bonds of the fused pass that
+// failed in it (flagged kNewlyBroken).
 struct ContactDissipation {
   double dashpot = 0.0;
   double friction = 0.0;
+  std::size_t bonds_failed = 0;
 };
 
 // Translational (normal) and shear stiffness of one contact, for the critical time step (N/m).

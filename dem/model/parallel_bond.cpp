@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "model/contact_kernel.h"
+#include "model/frame_rotation.h"
 
 namespace rockdem {
 namespace {
@@ -52,32 +52,20 @@ class ParallelBond final : public BondLaw {
   }
 
  private:
-  // The kernel reads the bond's radius, stiffness and strengths and the particles' kinematics, updates
-  // the bond's forces and moments and writes its outputs. Only R-bar and kn-bar are stored per bond
-  // (memory traffic dominates): A = pi R^2, I = pi R^4 / 4, J = pi R^4 / 2, ks-bar = kn-bar / kappa-bar.
+  // The law's own pass over a range of bonds (the engine's fused pass, contact_kernel.h pair_loop, calls
+  // the same kernel::parallel_bond_step): the pair's kinematics, the step, the per-bond outputs.
   template <bool Rot>
   std::size_t loop(const ParticleStore& p, BondStore& b, std::size_t begin, std::size_t end, double dt) const {
     const Vec3* __restrict x = p.x.data();
     const Vec3* __restrict v = p.v.data();
     const Vec3* __restrict w = p.w.data();
     const double* __restrict r = p.r.data();
-    const std::uint32_t* __restrict ba = b.a.data();
-    const std::uint32_t* __restrict bb = b.b.data();
-    const double* __restrict radius = b.radius.data();
-    const double* __restrict knbar = b.kn.data();
-    const double* __restrict sigma_c = b.sigma_c.data();
-    const double* __restrict tau_c = b.tau_c.data();
-    std::uint8_t* __restrict broken = b.broken.data();
-    double* __restrict fn = b.fn.data();
-    double* __restrict mn = b.mn.data();
-    Vec3* __restrict fs = b.fs.data();
-    Vec3* __restrict ms = b.ms.data();
     Vec3* __restrict out = b.ft.data();
     const double inv_kappa = 1.0 / params_.stiffness_ratio;
     std::size_t failed = 0;
     for (std::size_t k = begin; k < end; ++k) {
-      if (broken[k] != kIntact) continue;
-      const std::uint32_t ia = ba[k], ib = bb[k];
+      if (b.broken[k] != kIntact) continue;
+      const std::uint32_t ia = b.a[k], ib = b.b[k];
       const Vec3 d = x[ib] - x[ia];
       const double dist = std::sqrt(d.squaredNorm());
       const double inv_dist = 1.0 / dist;
@@ -85,55 +73,27 @@ class ParallelBond final : public BondLaw {
       // Bond centre in the middle of the gap between the two surfaces: arms la n from a, -lb n from b.
       const double la = 0.5 * (r[ia] - r[ib] + dist), lb = dist - la;
       const Vec3 vc = v[ib] - v[ia];
-      Vec3 vrel = vc;
+      Vec3 vrel = vc, dth = Vec3::Zero();
       double phi = 0.0;
       if constexpr (Rot) {
         vrel += n.cross(lb * w[ib] + la * w[ia]);  // w_b x (-lb n) - w_a x (la n)
         phi = 0.5 * (w[ia] + w[ib]).dot(n) * dt;
+        dth = (w[ib] - w[ia]) * dt;
       }
       const double vn = vrel.dot(n);
       const Vec3 vt = vrel - vn * n;
-      const double R = radius[k], R2 = R * R;
-      const double A = M_PI * R2;
-      const double kna = knbar[k] * A, ksa = kna * inv_kappa;
-      // PC04 eq. 11-12: dFn = kn A dUn (dUn: overlap increment), dFs = -ks A dUs; the shear force (and
-      // the bending moment) are first rotated with the bond's frame.
       const FrameRotation rot(n.cross(vc) * (dt * inv_dist), n, phi);
-      fn[k] -= kna * vn * dt;
-      rot.apply(fs[k]);
-      fs[k] -= (ksa * dt) * vt;
-      // Failure (seed 000 eq. 1, 2) without divisions or square roots, multiplying by A (and R):
-      //   sigma_max >= sigma_c  <=>  4 |Ms| / R >= sigma_c A + Fn  (R A / I = 4 / R),
-      //   tau_max >= tau_c      <=>  |Fs| R >= tau_c A R - 2 |Mn|  (R A / J = 2 / R).
-      const double S = sigma_c[k] * A + fn[k];
-      double T = tau_c[k] * A * R;
-      bool fails;
-      if constexpr (Rot) {
-        // PC04 eq. 13: dMn = -ks J dtheta_n (twist), dMs = -kn I dtheta_s (bending).
-        const double I = 0.25 * A * R2;
-        const Vec3 dth = (w[ib] - w[ia]) * dt;
-        const double dthn = dth.dot(n);
-        rot.apply(ms[k]);
-        mn[k] -= (2.0 * I * knbar[k] * inv_kappa) * dthn;  // ks J = ks 2 I
-        ms[k] -= (knbar[k] * I) * (dth - dthn * n);
-        T -= 2.0 * std::abs(mn[k]);
-        fails = S <= 0.0 || 16.0 * ms[k].squaredNorm() >= S * S * R2;
-      } else {
-        fails = S <= 0.0;
-      }
-      fails = fails || T <= 0.0 || fs[k].squaredNorm() * R2 >= T * T;
-      if (fails) {
-        broken[k] = kNewlyBroken;
+      Vec3 fb, mb;
+      if (!kernel::parallel_bond_step<Rot>(b, k, n, vn, vt, rot, dth, dt, inv_kappa, fb, mb)) {
+        b.broken[k] = kNewlyBroken;
         for (int q = 0; q < 4; ++q) out[4 * k + q].setZero();
         ++failed;
         continue;
       }
-      const Vec3 fb = fn[k] * n + fs[k];  // force on b
       out[4 * k] = -fb;
       out[4 * k + 2] = fb;
       if constexpr (Rot) {
-        const Vec3 mb = mn[k] * n + ms[k];  // moment on b
-        const Vec3 nxf = n.cross(fs[k]);    // n x fb (the normal part has no lever)
+        const Vec3 nxf = n.cross(b.fs[k]);  // n x fb (the normal part has no lever)
         out[4 * k + 1] = -la * nxf - mb;    // (la n) x (-fb) - mb
         out[4 * k + 3] = -lb * nxf + mb;    // (-lb n) x fb + mb
       }

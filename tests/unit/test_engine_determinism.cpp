@@ -123,6 +123,48 @@ TEST(EngineDeterminism, RenumberedSpecimenBitwiseIdentical) {
   expect_identical(sa, sb, &idmap);
 }
 
+// Bonds in the contact pass (IntegrationParams::fused_bonds, the default) against the bond law's own
+// pass: the same physics, with contact and bond of a pair summed into one record before the gather
+// instead of gathered separately, so the results agree to rounding, not bitwise. Through the elastic
+// stage and the first breaks of the platen test (1200 steps), the break events are the same (step and
+// pair) and positions agree to 1e-9 of a radius, velocities and forces to 1e-6 relative to their
+// largest magnitude: rounding differences of 1e-16 grow, but stay far below these.
+TEST(EngineFusedBonds, SameMotionAndBreaksAsTheSeparateBondPass) {
+  const auto s = test_specimen();
+  Snapshot snaps[2];
+  for (const bool fused : {true, false}) {
+    SimulationParams p = test_params(1);
+    p.integration.fused_bonds = fused;
+    Simulation sim(s, p);
+    EXPECT_EQ(sim.fused_bonds(), fused);
+    add_platens(sim, s);
+    sim.step(kSteps);
+    snaps[fused ? 0 : 1] = snapshot(sim);
+  }
+  const Snapshot &a = snaps[0], &b = snaps[1];
+  ASSERT_GT(a.events.size(), 0u) << "the test should break bonds to cover the break path";
+  ASSERT_EQ(a.events.size(), b.events.size());
+  for (std::size_t e = 0; e < a.events.size(); ++e) {
+    EXPECT_EQ(std::get<0>(a.events[e]), std::get<0>(b.events[e]));
+    EXPECT_EQ(std::get<1>(a.events[e]), std::get<1>(b.events[e]));
+    EXPECT_EQ(std::get<2>(a.events[e]), std::get<2>(b.events[e]));
+  }
+  double vmax = 0, fmax = 0;
+  for (const auto& [id, va] : b.by_id) {
+    vmax = std::max(vmax, va[1].norm());
+    fmax = std::max(fmax, va[3].norm());
+  }
+  const double r = s.radius[0];
+  for (const auto& [id, va] : a.by_id) {
+    const auto& vb = b.by_id.at(id);
+    EXPECT_LT((va[0] - vb[0]).norm(), 1e-9 * r) << id;
+    EXPECT_LT((va[1] - vb[1]).norm(), 1e-6 * vmax) << id;
+    EXPECT_LT((va[3] - vb[3]).norm(), 1e-6 * fmax) << id;
+  }
+  EXPECT_NEAR(a.energy.boundary_work, b.energy.boundary_work, 1e-6 * std::abs(b.energy.boundary_work));
+  EXPECT_NEAR(a.energy.dashpot, b.energy.dashpot, 1e-6 * std::abs(b.energy.dashpot) + 1e-30);
+}
+
 TEST(EngineCheckpoint, RestoredRunContinuesBitwise) {
   const auto s = test_specimen();
   Simulation a(s, test_params(2));

@@ -159,5 +159,38 @@ TEST(ParallelBond, TwoMassOscillationFrequency) {
   EXPECT_NEAR(2 * M_PI / period, omega_vv, 1e-3 * omega_vv);
 }
 
+// With bonds in the contact pass (IntegrationParams::fused_bonds, the default), a bond is computed only
+// for a pair in the contact list, so the engine keeps every intact bond's pair there, also one stretched
+// beyond the Verlet skin. Pulled apart by 5 skins (both spheres driven), the bond still carries exactly
+// the closed-form force Fn = kn-bar A du, in the fused and in the separate bond pass alike. Tolerance:
+// du accumulates n steps of v dt, so 1e-12 relative covers the rounding of the sums.
+TEST(ParallelBond, BondStretchedBeyondTheSkinStillActs) {
+  for (const bool fused : {true, false}) {
+    Specimen s;
+    s.id = {10, 20};
+    s.position = {Vec3::Zero(), Vec3(2 * kR + kGap, 0, 0)};
+    s.radius = {kR, kR};
+    s.bonds = {{10, 20, 1e15, 1e15}};  // unbreakable here
+    SimulationParams p;
+    p.integration.dt = kDt;
+    p.integration.skin = 1e-4;  // m
+    p.integration.fused_bonds = fused;
+    Simulation sim(s, p);
+    sim.set_fixed(0, true);
+    sim.set_fixed(1, true);
+    const double v = 5.0;  // m/s: 5 skins in 1000 steps
+    sim.set_velocity(sim.index_of(20), Vec3(v, 0, 0));
+    sim.step(1000);
+    const double du = v * kDt * 1000;
+    ASSERT_GT(du, 4.9 * 1e-4);
+    const double knA = 150e9 / (2 * kR) * M_PI * kR * kR;
+    const Vec3 fb = sim.force(sim.index_of(20));
+    EXPECT_NEAR(fb.x(), -knA * du, 1e-12 * knA * du) << (fused ? "fused" : "separate");
+    EXPECT_NEAR(fb.y(), 0.0, 1e-9 * knA * du);
+    EXPECT_NEAR(sim.force(sim.index_of(10)).x(), knA * du, 1e-12 * knA * du);
+    EXPECT_EQ(sim.bond_count(0), 1u);
+  }
+}
+
 }  // namespace
 }  // namespace rockdem
