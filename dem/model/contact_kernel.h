@@ -83,24 +83,31 @@ void pair_loop(const Law& law, const ParticleStore& p, PairContacts& c, std::siz
   const double* r = p.r.data();
   const double* m = p.m.data();
   const double dt = info.dt;
-  BondStore* bonds = info.bonds;
+  // Plain pointers taken once (see BondView): the byte stores below may alias the vectors' internals.
+  const std::uint32_t* __restrict ci = c.i.data();
+  const std::uint32_t* __restrict cj = c.j.data();
+  const std::uint32_t* __restrict cbond = c.bond.data();
+  Vec3* __restrict hist = c.hist.data();
+  Vec3* __restrict ft = c.ft.data();
+  std::uint8_t* __restrict touching = c.touching.data();
+  const BondView bonds = Bonded ? BondView(*info.bonds) : BondView();
   for (std::size_t k = begin; k < end; ++k) {
-    const std::uint32_t i = c.i[k], j = c.j[k];
+    const std::uint32_t i = ci[k], j = cj[k];
     const Vec3 d = x[j] - x[i];
     const double dist2 = d.squaredNorm();
     const double rsum = r[i] + r[j];
     std::uint32_t bk = PairContacts::kNoBond;
     if constexpr (Bonded) {
-      bk = c.bond[k];
-      if (bk != PairContacts::kNoBond && bonds->broken[bk] != kIntact) bk = PairContacts::kNoBond;
+      bk = cbond[k];
+      if (bk != PairContacts::kNoBond && bonds.broken[bk] != kIntact) bk = PairContacts::kNoBond;
     }
     const bool touch = dist2 < rsum * rsum;
     if (!touch) {
-      if (c.touching[k]) {
-        c.touching[k] = 0;
-        c.hist[k].setZero();
+      if (touching[k]) {
+        touching[k] = 0;
+        hist[k].setZero();
         if (bk == PairContacts::kNoBond)
-          for (int q = 0; q < 4; ++q) c.ft[4 * k + q].setZero();
+          for (int q = 0; q < 4; ++q) ft[4 * k + q].setZero();
       }
       // No bond and no contact: the record is zero (cleared when the contact ended or the bond failed).
       if (bk == PairContacts::kNoBond) continue;
@@ -124,9 +131,9 @@ void pair_loop(const Law& law, const ParticleStore& p, PairContacts& c, std::siz
       const double mstar = m[i] * m[j] / (m[i] + m[j]);
       // D = mean diameter of the pair (seed 001: Kn = pi D E / 4); R* = Ri Rj / (Ri + Rj).
       const auto pc = law.pair(rsum, r[i] * r[j] / rsum, mstar, delta, false);
-      fj = contact_force<Law, Shear, Slip>(law, law.mu, pc, delta, n, vrel, rot, c.hist[k], c.touching[k] != 0,
+      fj = contact_force<Law, Shear, Slip>(law, law.mu, pc, delta, n, vrel, rot, hist[k], touching[k] != 0,
                                            dt, info.energy, diss);
-      c.touching[k] = 1;
+      touching[k] = 1;
     }
     if constexpr (Bonded) {
       if (bk != PairContacts::kNoBond) {
@@ -134,21 +141,21 @@ void pair_loop(const Law& law, const ParticleStore& p, PairContacts& c, std::siz
         const Vec3 vt = vrel - vn * n;
         const Vec3 dth = Rot ? Vec3((w[j] - w[i]) * dt) : Vec3::Zero();
         Vec3 fb, mb;
-        if (parallel_bond_step<Rot>(*bonds, bk, n, vn, vt, rot, dth, dt, info.bond_inv_kappa, fb, mb)) {
+        if (parallel_bond_step<Rot>(bonds, bk, n, vn, vt, rot, dth, dt, info.bond_inv_kappa, fb, mb)) {
           fj += fb;
           if constexpr (Rot) mj = mb;
         } else {
-          bonds->broken[bk] = kNewlyBroken;
+          bonds.broken[bk] = kNewlyBroken;
           ++diss.bonds_failed;
         }
       }
     }
-    c.ft[4 * k] = -fj;
-    c.ft[4 * k + 2] = fj;
+    ft[4 * k] = -fj;
+    ft[4 * k + 2] = fj;
     if constexpr (Rot) {
       const Vec3 nxf = n.cross(fj);   // the normal part has no lever
-      c.ft[4 * k + 1] = -li * nxf - mj;  // (li n) x (-fj) - mj
-      c.ft[4 * k + 3] = -lj * nxf + mj;  // (-lj n) x fj + mj
+      ft[4 * k + 1] = -li * nxf - mj;  // (li n) x (-fj) - mj
+      ft[4 * k + 3] = -lj * nxf + mj;  // (-lj n) x fj + mj
     }
   }
 }

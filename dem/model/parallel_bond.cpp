@@ -61,11 +61,14 @@ class ParallelBond final : public BondLaw {
     const Vec3* __restrict w = p.w.data();
     const double* __restrict r = p.r.data();
     Vec3* __restrict out = b.ft.data();
+    const std::uint32_t* __restrict ba = b.a.data();
+    const std::uint32_t* __restrict bb = b.b.data();
+    const kernel::BondView bv(b);
     const double inv_kappa = 1.0 / params_.stiffness_ratio;
     std::size_t failed = 0;
     for (std::size_t k = begin; k < end; ++k) {
-      if (b.broken[k] != kIntact) continue;
-      const std::uint32_t ia = b.a[k], ib = b.b[k];
+      if (bv.broken[k] != kIntact) continue;
+      const std::uint32_t ia = ba[k], ib = bb[k];
       const Vec3 d = x[ib] - x[ia];
       const double dist = std::sqrt(d.squaredNorm());
       const double inv_dist = 1.0 / dist;
@@ -84,8 +87,8 @@ class ParallelBond final : public BondLaw {
       const Vec3 vt = vrel - vn * n;
       const FrameRotation rot(n.cross(vc) * (dt * inv_dist), n, phi);
       Vec3 fb, mb;
-      if (!kernel::parallel_bond_step<Rot>(b, k, n, vn, vt, rot, dth, dt, inv_kappa, fb, mb)) {
-        b.broken[k] = kNewlyBroken;
+      if (!kernel::parallel_bond_step<Rot>(bv, k, n, vn, vt, rot, dth, dt, inv_kappa, fb, mb)) {
+        bv.broken[k] = kNewlyBroken;
         for (int q = 0; q < 4; ++q) out[4 * k + q].setZero();
         ++failed;
         continue;
@@ -93,7 +96,7 @@ class ParallelBond final : public BondLaw {
       out[4 * k] = -fb;
       out[4 * k + 2] = fb;
       if constexpr (Rot) {
-        const Vec3 nxf = n.cross(b.fs[k]);  // n x fb (the normal part has no lever)
+        const Vec3 nxf = n.cross(bv.fs[k]);  // n x fb (the normal part has no lever)
         out[4 * k + 1] = -la * nxf - mb;    // (la n) x (-fb) - mb
         out[4 * k + 3] = -lb * nxf + mb;    // (-lb n) x fb + mb
       }

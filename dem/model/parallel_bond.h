@@ -20,6 +20,20 @@ std::unique_ptr<BondLaw> make_parallel_bond(const BondParams& params);
 
 namespace kernel {
 
+// The bond arrays a kernel reads and writes, as plain pointers taken once per pass: a kernel's byte
+// stores (broken, touching) may alias anything, so reading through the std::vectors would reload their
+// data pointers after each one.
+struct BondView {
+  const double *radius = nullptr, *kn = nullptr, *sigma_c = nullptr, *tau_c = nullptr;
+  double *fn = nullptr, *mn = nullptr;
+  Vec3 *fs = nullptr, *ms = nullptr;
+  std::uint8_t* broken = nullptr;
+  BondView() = default;  // no bonds
+  explicit BondView(BondStore& b)
+      : radius(b.radius.data()), kn(b.kn.data()), sigma_c(b.sigma_c.data()), tau_c(b.tau_c.data()),
+        fn(b.fn.data()), mn(b.mn.data()), fs(b.fs.data()), ms(b.ms.data()), broken(b.broken.data()) {}
+};
+
 // Bond k of b for one step, given the pair's kinematics: n the unit normal from a to b, vn and vt the
 // normal and tangential parts of the velocity of b relative to a at the bond centre, rot the frame's
 // rotation this step, dth = (w_b - w_a) dt (used only with Rot). inv_kappa = 1 / (kn-bar / ks-bar).
@@ -28,7 +42,7 @@ namespace kernel {
 // Only R-bar and kn-bar are read per bond (memory traffic dominates): A = pi R^2, I = pi R^4 / 4,
 // J = pi R^4 / 2, ks-bar = kn-bar / kappa-bar.
 template <bool Rot>
-[[gnu::always_inline]] inline bool parallel_bond_step(BondStore& b, std::size_t k, const Vec3& n, double vn,
+[[gnu::always_inline]] inline bool parallel_bond_step(const BondView& b, std::size_t k, const Vec3& n, double vn,
                                                       const Vec3& vt, const FrameRotation& rot, const Vec3& dth,
                                                       double dt, double inv_kappa, Vec3& fb, Vec3& mb) {
   const double R = b.radius[k], R2 = R * R;
