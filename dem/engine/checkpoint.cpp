@@ -16,7 +16,7 @@ namespace rockdem {
 namespace {
 
 constexpr std::uint64_t kMagic = 0x6b63656d6b636f72ULL;  // "rockmeck"
-constexpr std::uint64_t kVersion = 1;
+constexpr std::uint64_t kVersion = 2;  // 2: the contact list holds every intact bond's pair (fused bonds)
 
 class Writer {
  public:

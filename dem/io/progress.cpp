@@ -31,8 +31,9 @@ ProgressReporter::ProgressReporter(std::FILE* out, double interval_s, Style styl
 std::string ProgressReporter::line(const ProgressState& s, double elapsed_s) {
   const double f = std::min(std::max(s.fraction, 0.0), 1.0);
   const double eta = f > 0 ? elapsed_s * (1.0 - f) / f : std::nan("");
-  return fmt::format("step {:>9}  t {:.4e} s  strain {:.3e}  stress {:8.2f} MPa  AE {:>7}  {:5.1f} %  elapsed {}  ETA {}",
-                     s.step, s.time, s.strain, s.stress / 1e6, s.ae_count, 100.0 * f, duration(elapsed_s), duration(eta));
+  return fmt::format("step {:>9}  t {:.4e} s  strain {:.3e}  stress {:8.2f} MPa  AE {:>7}  {:5.1f} %  elapsed {}  ETA {}{}",
+                     s.step, s.time, s.strain, s.stress / 1e6, s.ae_count, 100.0 * f, duration(elapsed_s),
+                     s.upper_bound ? "<= " : "", duration(eta));
 }
 
 void ProgressReporter::print(const ProgressState& s, bool final) {

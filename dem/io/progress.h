@@ -16,6 +16,7 @@ struct ProgressState {
   double stress = 0.0;      // Pa
   std::int64_t ae_count = 0;
   double fraction = 0.0;    // of the run done, in [0, 1] (e.g. strain / strain limit): gives the ETA
+  bool upper_bound = false; // the fraction is a lower bound (of a run that may stop early): "ETA <= ..."
 };
 
 class ProgressReporter {

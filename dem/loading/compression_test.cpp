@@ -94,8 +94,9 @@ std::optional<double> slope(const std::vector<double>& x, const std::vector<doub
   return sxy / sxx;
 }
 
-// Checkpoint file (OUT/checkpoint.bin): a flat little-endian byte stream, written atomically.
-constexpr char kCheckpointMagic[8] = {'R', 'D', 'M', 'R', 'U', 'N', '0', '1'};
+// Checkpoint file (OUT/checkpoint.bin): a flat little-endian byte stream, written atomically. The last two
+// characters are the format version (02: ControlState carries the peak strain).
+constexpr char kCheckpointMagic[8] = {'R', 'D', 'M', 'R', 'U', 'N', '0', '2'};
 const char* const kCheckpointName = "checkpoint.bin";
 
 class ByteWriter {
@@ -403,6 +404,7 @@ RunResult CompressionTest::run() {
   const double interval = s_.measurement.series_interval;
   const auto steps_per_interval = std::max<std::int64_t>(1, std::llround(interval / sim_->dt()));
   ProgressReporter progress(opt_.log ? opt_.log : stderr, s_.output.progress_interval);
+  const StopCriterion stop = stop_criterion(s_.loading);  // the protocol's, for the ETA
   const bool show_progress = opt_.log != nullptr;
   PlatenCommand cmd;
   if (opt_.resume) {
@@ -441,7 +443,10 @@ RunResult CompressionTest::run() {
     state_.strain = (h0_ - gap) / h0_;
     // The axial stress is the mean of the two platens; their difference is a quasi-static indicator.
     state_.stress = 0.5 * (stress_top_ + stress_bottom_);
-    state_.peak_stress = std::max(state_.peak_stress, state_.stress);
+    if (state_.stress > state_.peak_stress) {
+      state_.peak_stress = state_.stress;
+      state_.peak_strain = state_.strain;
+    }
     record_events(t_prev, strain_prev, stress_prev);
     record_row(cmd);
     if (state_.time + 1e-12 >= next_snapshot_) {
@@ -457,9 +462,11 @@ RunResult CompressionTest::run() {
       write_checkpoint();
       last_checkpoint_ = Clock::now();
     }
-    if (show_progress)
+    if (show_progress) {
+      const auto done = stop.progress(state_, s_.loading.protocol == Protocol::Monotonic);
       progress.update({sim_->step_count(), state_.time, state_.strain, state_.stress,
-                       static_cast<std::int64_t>(events_.size()), std::min(1.0, state_.strain / s_.loading.strain_limit)});
+                       static_cast<std::int64_t>(events_.size()), done.fraction, done.upper_bound});
+    }
   }
   loop_s_ = loop_before + seconds_since(t0);
   if (show_progress)

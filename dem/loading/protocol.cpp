@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "io/scene.h"
@@ -22,10 +23,26 @@ bool StopCriterion::reached(const ControlState& s, std::string* reason) const {
   return false;
 }
 
-std::unique_ptr<LoadingProtocol> make_protocol(const LoadingParams& p) {
+StopCriterion::Progress StopCriterion::progress(const ControlState& s, bool monotonic) const {
+  const double by_limit = std::clamp(s.strain / strain_limit, 0.0, 1.0);
+  const bool past_peak = monotonic && s.peak_stress > min_peak && s.stress < 0.98 * s.peak_stress &&
+                         s.strain > s.peak_strain;
+  if (!past_peak) return {by_limit, true};
+  const double slope = (s.peak_stress - s.stress) / (s.strain - s.peak_strain);  // Pa per unit strain, > 0
+  const double to_go = std::max(0.0, (s.stress - post_peak_fraction * s.peak_stress) / slope);
+  const double strain_at_stop = std::min(strain_limit, s.strain + to_go);
+  return {std::clamp(s.strain / strain_at_stop, 0.0, 1.0), false};
+}
+
+StopCriterion stop_criterion(const LoadingParams& p) {
   StopCriterion stop;
   stop.strain_limit = p.strain_limit;
   stop.post_peak_fraction = p.post_peak_fraction;
+  return stop;
+}
+
+std::unique_ptr<LoadingProtocol> make_protocol(const LoadingParams& p) {
+  const StopCriterion stop = stop_criterion(p);
   switch (p.protocol) {
     case Protocol::Monotonic:
       return std::make_unique<MonotonicProtocol>(p.platen_speed, stop);

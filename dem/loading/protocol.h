@@ -15,6 +15,7 @@ struct ControlState {
   double strain = 0;       // axial strain, compression positive
   double stress = 0;       // Pa, axial stress, compression positive
   double peak_stress = 0;  // Pa, highest stress so far
+  double peak_strain = 0;  // strain at that stress
 };
 
 enum class PlatenPhase { Load, Unload, Done };
@@ -43,6 +44,19 @@ struct StopCriterion {
   double post_peak_fraction = 0.8;
   double min_peak = 1e6;  // Pa: below this the specimen is not loaded yet and "post peak" means nothing
   bool reached(const ControlState& s, std::string* reason) const;
+  // The share of the run done, for the progress line's ETA (wall time goes with strain at a constant
+  // platen speed). Until the peak is passed it is strain / strain limit, an upper bound of the run
+  // (upper_bound = true): where the stress will fall is not known. Once a monotonic run is past its peak
+  // (stress below 98 % of it), the post-peak stop is extrapolated along the mean softening slope since the
+  // peak, (peak - stress) / (strain - peak strain). A cyclic run keeps the bound: it unloads below its peak.
+  struct Progress {
+    double fraction = 0;
+    bool upper_bound = true;
+  };
+  Progress progress(const ControlState& s, bool monotonic) const;
 };
+
+// The stop criterion of the scene's loading (strain limit, post-peak fraction).
+StopCriterion stop_criterion(const LoadingParams& params);
 
 }  // namespace rockdem

@@ -1,6 +1,7 @@
 // Regression: a full compression run of a small bonded FCC block through `rockdem run`, checked against
 // stored references, read back with h5py, and repeated with 1 and 2 threads for bitwise identity.
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "io/hdf5_file.h"
 
@@ -20,13 +22,26 @@ const std::string kSource = ROCKDEM_SOURCE_DIR;
 const std::string kBinary = ROCKDEM_BINARY;
 const std::string kScene = kSource + "/tests/regression/scenes/small_fcc.toml";
 
-fs::path run(const std::string& name, const std::string& extra) {
-  const fs::path out = fs::temp_directory_path() / ("rockdem_regression_" + name);
-  fs::remove_all(out);
-  const std::string cmd = "'" + kBinary + "' run '" + kScene + "' --quiet --out '" + out.string() + "' " + extra;
-  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  return out;
-}
+// Each run writes to its own folder (the process id in the name, so that two test runs at once do not
+// share one); a test that passes removes its folders, a failing one leaves them for inspection.
+class RegressionSmallFcc : public ::testing::Test {
+ protected:
+  fs::path run(const std::string& name, const std::string& extra) {
+    const fs::path out = fs::temp_directory_path() / ("rockdem_regression_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(out);
+    dirs_.push_back(out);
+    const std::string cmd = "'" + kBinary + "' run '" + kScene + "' --quiet --out '" + out.string() + "' " + extra;
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return out;
+  }
+  void TearDown() override {
+    if (!HasFailure())
+      for (const auto& d : dirs_) fs::remove_all(d);
+  }
+
+ private:
+  std::vector<fs::path> dirs_;
+};
 
 nlohmann::json read_json(const fs::path& p) {
   std::ifstream in(p);
@@ -42,7 +57,7 @@ double at(const nlohmann::json& j, const std::string& dotted) {
 
 }  // namespace
 
-TEST(RegressionSmallFcc, FullRunMatchesReferenceAndH5pyReadsIt) {
+TEST_F(RegressionSmallFcc, FullRunMatchesReferenceAndH5pyReadsIt) {
   const fs::path out = run("reference", "--threads 1");
   const auto s = read_json(out / "summary.json");
   const auto ref = read_json(kSource + "/tests/regression/reference/small_fcc.json");
@@ -78,7 +93,7 @@ TEST(RegressionSmallFcc, FullRunMatchesReferenceAndH5pyReadsIt) {
   EXPECT_TRUE(fs::exists(out / "run.xdmf"));
 }
 
-TEST(RegressionSmallFcc, OneAndTwoThreadsGiveBitwiseIdenticalResults) {
+TEST_F(RegressionSmallFcc, OneAndTwoThreadsGiveBitwiseIdenticalResults) {
   // Up to strain 4.5e-3: through the first breaks and the failure of the block.
   const std::string limit = "--set loading.strain_limit=0.0045";
   const fs::path a = run("threads1", "--threads 1 " + limit), b = run("threads2", "--threads 2 " + limit);

@@ -1,5 +1,6 @@
 // Round trip through the HDF5 layer: what is written is read back bit for bit, and errors name the file.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -11,7 +12,7 @@ namespace fs = std::filesystem;
 using rockdem::Hdf5File;
 
 TEST(Hdf5File, RoundTripDatasetsAndAttributes) {
-  const fs::path path = fs::temp_directory_path() / "rockdem_test_hdf5_roundtrip.h5";
+  const fs::path path = fs::temp_directory_path() / ("rockdem_test_hdf5_roundtrip_" + std::to_string(::getpid()) + ".h5");
   const std::vector<double> xyz = {0.1, -2.5e-3, 1e300, std::numeric_limits<double>::denorm_min(), 7.0, -0.0};
   const std::vector<std::int64_t> steps = {0, 1, -5, std::numeric_limits<std::int64_t>::max()};
   const std::vector<std::uint32_t> pairs = {0, 1, 1, 2, 2, 0};
@@ -45,14 +46,14 @@ TEST(Hdf5File, RoundTripDatasetsAndAttributes) {
 }
 
 TEST(Hdf5File, ErrorsNameTheFileAndObject) {
-  const fs::path path = fs::temp_directory_path() / "rockdem_test_hdf5_missing_dir" / "x.h5";
+  const fs::path path = fs::temp_directory_path() / ("rockdem_test_hdf5_missing_dir_" + std::to_string(::getpid())) / "x.h5";
   try {
     Hdf5File f(path.string(), Hdf5File::Mode::ReadOnly);
     FAIL() << "opening a missing file must throw";
   } catch (const rockdem::Hdf5Error& e) {
     EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
   }
-  const fs::path ok = fs::temp_directory_path() / "rockdem_test_hdf5_errors.h5";
+  const fs::path ok = fs::temp_directory_path() / ("rockdem_test_hdf5_errors_" + std::to_string(::getpid()) + ".h5");
   Hdf5File f(ok.string(), Hdf5File::Mode::Create);
   EXPECT_THROW(f.read_double("/absent"), rockdem::Hdf5Error);
   EXPECT_THROW(f.write("/odd", std::vector<double>{1, 2, 3}, 2), rockdem::Hdf5Error);

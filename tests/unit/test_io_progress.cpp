@@ -36,6 +36,10 @@ TEST(IoProgress, LineNamesStrainStressAeAndEta) {
   EXPECT_NE(l.find("AE      42"), std::string::npos) << l;
   EXPECT_NE(l.find("ETA 10s"), std::string::npos) << l;  // half done after 10 s: 10 s to go
   EXPECT_NE(ProgressReporter::line(state(0.0), 3.0).find("ETA ?"), std::string::npos);
+  // A run that may stop early (before its peak nobody knows where it will fail) shows the ETA as a bound.
+  auto bound = state(0.005);
+  bound.upper_bound = true;
+  EXPECT_NE(ProgressReporter::line(bound, 10.0).find("ETA <= 10s"), std::string::npos);
 }
 
 TEST(IoProgress, PlainLinesWhenNotATerminal) {

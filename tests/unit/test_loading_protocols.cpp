@@ -60,3 +60,37 @@ TEST(LoadingProtocols, CyclicTargetsMustIncreaseAboveHolding) {
   EXPECT_THROW(CyclicProtocol({20e6, 10e6}, 2e6, {1, 1, 1}, true, {}), std::invalid_argument);
   EXPECT_THROW(CyclicProtocol({1e6}, 2e6, {1, 1, 1}, true, {}), std::invalid_argument);
 }
+
+// The share of the run done, for the ETA: strain / strain limit (an upper bound) until a monotonic run
+// is past its peak; then the stop at 0.8 x peak is extrapolated along the mean softening slope. A run
+// that softens linearly from (peak strain 5e-3, 200 MPa) by 20 MPa per 1e-4 of strain reaches 160 MPa
+// at strain 5.2e-3, so at 5.1e-3 (180 MPa) it is 5.1 / 5.2 done.
+TEST(LoadingProtocols, ProgressExtrapolatesThePostPeakStop) {
+  const StopCriterion stop = stop_at(0.02, 0.8);
+  ControlState c;
+  c.strain = 4e-3;
+  c.stress = 190e6;
+  c.peak_stress = 190e6;
+  c.peak_strain = 4e-3;
+  auto p = stop.progress(c, true);  // still rising: only the bound is known
+  EXPECT_TRUE(p.upper_bound);
+  EXPECT_DOUBLE_EQ(p.fraction, 4e-3 / 0.02);
+  c.peak_stress = 200e6;
+  c.peak_strain = 5e-3;
+  c.strain = 5.1e-3;
+  c.stress = 199e6;  // within 2 % of the peak: a wiggle, not yet softening
+  EXPECT_TRUE(stop.progress(c, true).upper_bound);
+  c.stress = 180e6;
+  p = stop.progress(c, true);
+  EXPECT_FALSE(p.upper_bound);
+  EXPECT_NEAR(p.fraction, 5.1 / 5.2, 1e-12);
+  // A cyclic run unloads below its peak on purpose: it keeps the bound.
+  p = stop.progress(c, false);
+  EXPECT_TRUE(p.upper_bound);
+  EXPECT_DOUBLE_EQ(p.fraction, 5.1e-3 / 0.02);
+  // The strain limit caps the extrapolation (a slow softening would pass it).
+  c.stress = 199.9e6 * 0.98;
+  c.strain = 0.019;
+  EXPECT_LE(stop.progress(c, true).fraction, 1.0);
+  EXPECT_NEAR(stop.progress(c, true).fraction, 0.019 / 0.02, 1e-12);
+}

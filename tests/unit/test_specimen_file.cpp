@@ -5,6 +5,7 @@
 #include "io/hdf5_file.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstring>
@@ -15,7 +16,7 @@ namespace rockdem {
 namespace {
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("rockdem_test_specimen_" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("rockdem_test_specimen_" + std::to_string(::getpid()) + "_" + name)).string();
 }
 
 Specimen small_specimen(std::uint64_t seed, Lattice lattice = Lattice::HexagonalClosePacked) {
