@@ -64,13 +64,17 @@ TEST_F(RegressionSmallFcc, FullRunMatchesReferenceAndH5pyReadsIt) {
   // Exact: the specimen is generated from the seed, and the step count follows from dt and the stop rule.
   for (const char* k : {"specimen.particles", "specimen.bonds"}) EXPECT_EQ(at(s, k), at(ref, k)) << k;
   // The run is deterministic on one machine and compiler (bitwise across threads, tested below), but a
-  // different compiler or libm may change the last bits, which a breaking specimen amplifies after the
-  // first breaks. Pre-peak elastic measures move little (0.5 %); the peak and counts, which depend on
-  // the sequence of breaks, are allowed 3 %; the step count follows the stop criterion (2 %).
+  // different compiler, flags or libm change the last bits, which a breaking specimen amplifies after the
+  // first breaks. Pre-peak elastic measures move little (0.5 %); the peak and the breaks up to it are
+  // allowed 3 %; the step count follows the stop criterion (2 %). The counts at the end of the run come
+  // out of the post-peak cascade, which is chaotic: the sanitize build (no -march=native, so no fused
+  // multiply-add) reproduced E to 0.02 %, the UCS to 0.004 %, the steps and the 326 breaks up to the
+  // peak exactly, and then ended with 763 breaks (680 tensile, 83 shear) against the release build's 687
+  // (597, 90): 11 % and 14 % apart. Those totals are allowed 20 %.
   const struct { const char* key; double rel; } checks[] = {
-      {"results.youngs_modulus_Pa", 0.005}, {"results.ucs_Pa", 0.03},       {"results.peak_strain", 0.03},
-      {"results.breaks_total", 0.03},       {"results.breaks_tensile", 0.03}, {"results.breaks_shear", 0.10},
-      {"performance.steps", 0.02}};
+      {"results.youngs_modulus_Pa", 0.005}, {"results.ucs_Pa", 0.03},        {"results.peak_strain", 0.03},
+      {"results.breaks_before_peak", 0.03}, {"results.breaks_total", 0.20}, {"results.breaks_tensile", 0.20},
+      {"results.breaks_shear", 0.20},       {"performance.steps", 0.02}};
   for (const auto& c : checks) {
     const double got = at(s, c.key), want = at(ref, c.key);
     EXPECT_NEAR(got / want, 1.0, c.rel) << c.key << ": got " << got << ", reference " << want;
