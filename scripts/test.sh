@@ -30,7 +30,7 @@ if [[ ${ROCKDEM_CI_SANITIZE:-1} != 0 ]]; then
   export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1
   export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
   export OMP_WAIT_POLICY=passive
-  # Its own temporary folder: the regression runs write to fixed names under $TMPDIR.
+  # Its own temporary folder for what the tests write (a failing regression test leaves its run there).
   export TMPDIR=$PWD/build/sanitize/tmp
   mkdir -p "$TMPDIR"
   # Every unit and regression case except two regression cases that repeat the small FCC run only for
