@@ -389,21 +389,13 @@ void Simulation::rebuild() {
 // With bonds in the contact pass, every intact bond's pair must be a candidate, also one whose gap has
 // grown beyond the skin: the candidates (sorted) and the intact bonds (sorted by (a, b)) are merged.
 void Simulation::add_bonded_pairs() {
-  const std::size_t nc = new_i_.size(), nb = bonds_.size();
-  std::size_t missing = 0;
-  for (std::size_t k = 0, o = 0; k < nb; ++k) {
-    if (bonds_.broken[k] != kIntact) continue;
-    const std::uint32_t a = bonds_.a[k], b = bonds_.b[k];
-    while (o < nc && (new_i_[o] < a || (new_i_[o] == a && new_j_[o] < b))) ++o;
-    if (!(o < nc && new_i_[o] == a && new_j_[o] == b)) ++missing;
-  }
-  if (missing == 0) return;
+  const std::size_t nc = new_i_.size();
   merged_i_.clear();
   merged_j_.clear();
-  reserve_headroom(merged_i_, nc + missing);
-  reserve_headroom(merged_j_, nc + missing);
+  reserve_headroom(merged_i_, nc + bonds_.intact);
+  reserve_headroom(merged_j_, nc + bonds_.intact);
   std::size_t o = 0;
-  for (std::size_t k = 0; k < nb; ++k) {
+  for (std::size_t k = 0; k < bonds_.size(); ++k) {
     if (bonds_.broken[k] != kIntact) continue;
     const std::uint32_t a = bonds_.a[k], b = bonds_.b[k];
     for (; o < nc && (new_i_[o] < a || (new_i_[o] == a && new_j_[o] < b)); ++o) {
@@ -414,10 +406,8 @@ void Simulation::add_bonded_pairs() {
     merged_i_.push_back(a);
     merged_j_.push_back(b);
   }
-  for (; o < nc; ++o) {
-    merged_i_.push_back(new_i_[o]);
-    merged_j_.push_back(new_j_[o]);
-  }
+  merged_i_.insert(merged_i_.end(), new_i_.begin() + static_cast<std::ptrdiff_t>(o), new_i_.end());
+  merged_j_.insert(merged_j_.end(), new_j_.begin() + static_cast<std::ptrdiff_t>(o), new_j_.end());
   std::swap(new_i_, merged_i_);
   std::swap(new_j_, merged_j_);
 }
