@@ -151,7 +151,6 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
 
   B.fn.assign(nb, 0.0); B.mn.assign(nb, 0.0);
   B.fs.assign(nb, Vec3::Zero()); B.ms.assign(nb, Vec3::Zero());
-  B.ft.assign(4 * nb, Vec3::Zero());
   B.broken.assign(nb, kIntact);
   B.intact = nb;
   for (std::size_t k = 0; k < nb; ++k) {
@@ -180,6 +179,7 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
   // The fused pass hard-codes the parallel bond's step (model/parallel_bond.h); another bond law would
   // run in its own pass.
   fused_ = ip.fused_bonds && nb > 0 && bond_law_->name() == "parallel_bond";
+  if (!fused_) B.ft.assign(4 * nb, Vec3::Zero());  // the bond pass's own outputs (fused: in PairContacts::ft)
   events_.reserve(nb);  // every bond breaks at most once: no allocation in the time loop
   csum_.reserve(512);  // the most chunks a range is cut into (parallel.h)
   wsum_.reserve(512);
@@ -640,7 +640,7 @@ void Simulation::gather_kick(bool kick, bool drift_next) {
   // Blow-up bound: the given speed, or no particle moving more than 5 % of the smallest radius per step.
   const double bound = max_speed_ > 0.0 ? max_speed_ : 0.05 * rmin_ / dt_;
   const std::size_t n = p_.size();
-  const bool has_bonds = !bonds_.ft.empty() && !fused_;  // fused: bond forces are in the contact records
+  const bool has_bonds = !bonds_.ft.empty();  // the bond pass's records (fused: in the contact records)
   const double* cft = c_.ft.empty() ? nullptr : c_.ft[0].data();
   const double* bft = bonds_.ft.empty() ? nullptr : bonds_.ft[0].data();
   const std::uint32_t* ccsr = ccsr_.data();

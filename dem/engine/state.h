@@ -83,8 +83,8 @@ struct BondStore {
   std::vector<double> sigma_c, tau_c;  // strengths, Pa
   std::vector<double> fn, mn;          // normal force (compression > 0) and twisting moment (on b)
   std::vector<Vec3> fs, ms;            // shear force and bending moment (on b)
-  std::vector<Vec3> ft;                // the bond law's own pass (fused: PairContacts::ft holds them): as
-                                       // PairContacts::ft, force, torque on a; force, torque on b
+  std::vector<Vec3> ft;                // the bond law's own pass only (fused: empty, PairContacts::ft holds
+                                       // them): as PairContacts::ft, force, torque on a; force, torque on b
   std::vector<std::uint8_t> broken;
   std::size_t intact = 0;
   std::size_t size() const { return a.size(); }
