@@ -10,7 +10,7 @@
 // of side x side x 2 side spheres (radii uniform in [0.98, 1] x 3.5 mm, centres jittered by 0.2 % of D,
 // bonded with gap < 5 % of D). Engine parameters are those of scenes/default.toml (seed 001: E = 150 GPa,
 // rho = 2630, mu = 0.5, e = 0.015; calibrated bonds E-bar = 13.46 GPa, lambda-bar = 1.706; local damping 0.7,
-// skin 0.05 D, safety factor 0.6), platens moving at 0.03 m/s. Each variant is timed `repeats` times and the median is reported,
+// skin 0.05 D, safety factor 0.8, density scaling 16), platens moving at 0.03 m/s. Each variant is timed `repeats` times and the median is reported,
 // after a warm-up of 50 steps.
 
 #include <CLI/CLI.hpp>
@@ -116,12 +116,14 @@ void add_bench_command(CLI::App& app) {
     const int nt = *threads > 0 ? *threads : omp_get_max_threads();
     SimulationParams p;
     p.integration.threads = nt;
-    // The engine as scenes/default.toml sets it: calibrated bonds, local damping, skin, safety factor.
+    // The engine as scenes/default.toml sets it: calibrated bonds, local damping, skin, safety factor and
+    // density scaling (these two set the step, not the cost of a step).
     p.bond.youngs_modulus = 13.46e9;
     p.bond.radius_multiplier = 1.706;
     p.integration.local_damping = 0.7;
     p.integration.skin = 0.05 * 7e-3;  // numerics.verlet_skin = 0.05 of D
-    p.integration.safety = 0.6;
+    p.integration.safety = 0.8;
+    p.integration.density_scaling = 16.0;
     double genesis_s = 0.0;
     std::string source;
     Specimen bonded;

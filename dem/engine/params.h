@@ -51,6 +51,11 @@ struct IntegrationParams {
   double max_speed = 0.0;          // blow-up bound, m/s; 0: a particle may move at most 5 % of the
                                    // smallest radius per step (speed bound 0.05 R_min / dt)
   bool track_energy = true;        // accumulate dissipation and boundary work every step
+  double density_scaling = 1.0;    // s >= 1: inertial mass and moment of inertia are s times the physical ones
+                                   // (density scaling, as PFC and YADE offer for quasi-static runs). The
+                                   // critical step grows by sqrt(s); the motion under a platen at speed v is
+                                   // exactly that of the unscaled specimen under sqrt(s) v (time t sqrt(s)),
+                                   // so the platen-speed (quasi-static) study decides how large s may be.
   bool fused_bonds = true;         // parallel bonds in the contact pass (one pass and one output record per
                                    // pair); false: the bond law's own pass (the reference path, tests)
 };

@@ -76,6 +76,8 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
   const auto& ip = params.integration;
   if (ip.local_damping < 0.0 || ip.local_damping >= 1.0)
     throw std::invalid_argument(fmt::format("local_damping {} must be in [0, 1)", ip.local_damping));
+  if (!(ip.density_scaling >= 1.0 && std::isfinite(ip.density_scaling)))
+    throw std::invalid_argument(fmt::format("density_scaling {} must be a finite number >= 1", ip.density_scaling));
   if (!(ip.safety > 0.0 && ip.safety <= 1.0))
     throw std::invalid_argument(fmt::format("time step safety factor {} must be in (0, 1]", ip.safety));
   contact_law_ = make_contact_law(c);
@@ -104,7 +106,7 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
   p_.m.resize(n);
   p_.inertia.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    p_.m[k] = sphere_mass(params.density, p_.r[k]);
+    p_.m[k] = sphere_mass(params.density * ip.density_scaling, p_.r[k]);  // inertial mass (params.h)
     p_.inertia[k] = 0.4 * p_.m[k] * p_.r[k] * p_.r[k];  // solid sphere: I = 2/5 m R^2
   }
   p_.fixed.assign(n, 0);
@@ -766,7 +768,7 @@ std::uint32_t Simulation::bond_count(std::size_t k) const {
 void Simulation::set_radius(std::size_t k, double r) {
   if (!(r > 0.0)) throw std::invalid_argument(fmt::format("particle id {}: radius {} m must be > 0", p_.id[k], r));
   p_.r[k] = r;
-  p_.m[k] = sphere_mass(params_.density, r);
+  p_.m[k] = sphere_mass(params_.density * params_.integration.density_scaling, r);
   p_.inertia[k] = 0.4 * p_.m[k] * r * r;
   for (std::uint32_t s = bcsr_start_[k]; s < bcsr_start_[k + 1]; ++s) bond_law_->setup(p_, bonds_, bcsr_[s] >> 1);
   if (r < p_.r_ref[k]) p_.r_ref[k] = r;  // shrinking never creates a contact

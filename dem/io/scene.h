@@ -157,6 +157,7 @@ struct NumericsParams {
   double safety_factor = 0.3;         // -, dt = safety * dt_crit
   std::optional<double> fixed_dt;     // s, overrides the automatic step
   double local_damping = 0.7;         // -, alpha of local (non-viscous) damping
+  double density_scaling = 1.0;       // -, inertial mass / physical mass (engine/params.h)
   int threads = 0;                    // 0: all available (OpenMP default)
   double verlet_skin = 0.05;          // -, skin as a fraction of the mean diameter
 };

@@ -50,7 +50,7 @@ SceneEstimate estimate_scene(const Scene& s) {
   // dt = min(sqrt(m / k_tr), sqrt(I / k_rot)) with 12 neighbours (the most equal spheres can touch).
   const double dmin = (sp.packing == Packing::RandomDense && sp.file.empty() ? sp.size_min : 1.0) * D;
   const double R = dmin / 2.0;
-  const double mass = s.material.density * M_PI * dmin * dmin * dmin / 6.0;
+  const double mass = s.material.density * s.numerics.density_scaling * M_PI * dmin * dmin * dmin / 6.0;  // inertial
   const double inertia = 0.4 * mass * R * R;
   e.contact_kn = M_PI * D * s.material.youngs_modulus / 4.0;  // seed 001: Kn = pi D E / 4
   const double contact_ks = s.material.ks_over_kn * e.contact_kn;

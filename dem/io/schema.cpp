@@ -355,6 +355,10 @@ std::vector<KeySpec> build_schema() {
   t.push_back(real("numerics.local_damping", "-", between(0.0, 1.0, false, true), 0.7,
                    "local damping alpha (force opposed to velocity, Potyondy & Cundall 2004; provisional)",
                    [](auto& s) -> auto& { return s.numerics.local_damping; }));
+  t.push_back(real("numerics.density_scaling", "-", between(1.0, 1.0e4), 1.0,
+                   "inertial mass / physical mass: dt grows by sqrt(s); the motion is that of the unscaled "
+                   "specimen at sqrt(s) x the platen speed (keep it quasi-static: validation/convergence)",
+                   [](auto& s) -> auto& { return s.numerics.density_scaling; }));
   t.push_back(integer<int>("numerics.threads", between(0, 4096), 0, "OpenMP threads (0: all available)",
                            [](auto& s) -> auto& { return s.numerics.threads; }));
   t.push_back(real("numerics.verlet_skin", "-", nonnegative(), 0.05,

@@ -73,6 +73,7 @@ SimulationParams simulation_params(const Scene& s, int threads) {
   p.integration.dt = s.numerics.fixed_dt.value_or(0.0);
   p.integration.safety = s.numerics.safety_factor;
   p.integration.local_damping = s.numerics.local_damping;
+  p.integration.density_scaling = s.numerics.density_scaling;
   p.integration.skin = s.numerics.verlet_skin * s.specimen.mean_diameter;
   p.integration.threads = threads;
   return p;
@@ -744,6 +745,10 @@ void CompressionTest::summarise(RunResult& r) {
   S.set("run.simulated_time_s", sim_->time());
   S.set("run.dt_s", sim_->dt());
   S.set("run.critical_dt_s", sim_->critical_dt());
+  // Density scaling s: the run's inertia is that of the physical specimen loaded sqrt(s) times faster.
+  S.set("run.density_scaling", s_.numerics.density_scaling);
+  if (s_.loading.protocol == Protocol::Monotonic)
+    S.set("run.inertially_equivalent_platen_speed_m_s", std::sqrt(s_.numerics.density_scaling) * s_.loading.platen_speed);
   S.set("performance.steps", sim_->step_count());
   S.set("performance.wall_s", loop_s_);
   S.set("performance.genesis_s", genesis_s_);

@@ -123,6 +123,55 @@ TEST(EngineDeterminism, RenumberedSpecimenBitwiseIdentical) {
   expect_identical(sa, sb, &idmap);
 }
 
+// Density scaling (IntegrationParams::density_scaling) is a change of time scale, and nothing else: with
+// the inertia s = 4 times larger, the automatic step is sqrt(s) = 2 times longer, and the run under a platen
+// at speed v is step for step the unscaled run under 2 v: the same positions, forces, breaks and energies,
+// velocities halved, time doubled. Scaling by a power of two is exact in floating point (mass, the square
+// root in the critical step and in the dashpot, v dt), so the comparison is bitwise: any place where the
+// engine used the physical mass instead of the inertial one, or the scaled mass where physics needs none,
+// would show as a difference.
+TEST(EngineDensityScaling, FourTimesTheInertiaIsTwiceThePlatenSpeedStepForStep) {
+  const auto s = test_specimen();
+  SimulationParams ps = test_params(2), pu = test_params(2);
+  ps.integration.density_scaling = 4.0;
+  Simulation scaled(s, ps), unscaled(s, pu);
+  for (auto* sim : {&scaled, &unscaled}) {
+    sim->add_wall(s.box.lo, Vec3::UnitZ());
+    sim->add_wall(s.box.hi, -Vec3::UnitZ());
+  }
+  scaled.set_wall_velocity(1, Vec3(0, 0, -5.0));
+  unscaled.set_wall_velocity(1, Vec3(0, 0, -10.0));
+  ASSERT_TRUE(same(scaled.dt(), 2.0 * unscaled.dt()));
+  scaled.step(kSteps);
+  unscaled.step(kSteps);
+  ASSERT_TRUE(same(scaled.time(), 2.0 * unscaled.time()));
+  const auto a = snapshot(scaled), b = snapshot(unscaled);
+  ASSERT_GT(a.events.size(), 0u) << "the test should break bonds";
+  std::size_t differing = 0;
+  for (const auto& [id, va] : a.by_id) {
+    const auto& vb = b.by_id.at(id);
+    differing += same(va[0], vb[0]) ? 0 : 1;                // position
+    differing += same(va[1], 0.5 * vb[1]) ? 0 : 1;          // velocity
+    differing += same(va[2], 0.5 * vb[2]) ? 0 : 1;          // angular velocity
+    differing += same(va[3], vb[3]) ? 0 : 1;                // force
+  }
+  EXPECT_EQ(differing, 0u);
+  EXPECT_TRUE(same(a.wall_force, b.wall_force));
+  EXPECT_EQ(a.events, b.events);
+  EXPECT_TRUE(same(a.energy.boundary_work, b.energy.boundary_work));
+  EXPECT_TRUE(same(a.energy.dashpot, b.energy.dashpot));
+  EXPECT_TRUE(same(a.energy.local_damping, b.energy.local_damping));
+  EXPECT_TRUE(same(a.energy.friction, b.energy.friction));
+  EXPECT_TRUE(same(a.energy.kinetic_translational, b.energy.kinetic_translational));
+  EXPECT_TRUE(same(a.energy.kinetic_rotational, b.energy.kinetic_rotational));
+}
+
+TEST(EngineDensityScaling, BelowOneIsRefused) {
+  SimulationParams p = test_params(1);
+  p.integration.density_scaling = 0.5;
+  EXPECT_THROW(Simulation(test_specimen(), p), std::invalid_argument);
+}
+
 // Bonds in the contact pass (IntegrationParams::fused_bonds, the default) against the bond law's own
 // pass: the same physics, with contact and bond of a pair summed into one record before the gather
 // instead of gathered separately, so the results agree to rounding, not bitwise. Through the elastic
