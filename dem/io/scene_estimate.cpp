@@ -74,6 +74,8 @@ SceneEstimate estimate_scene(const Scene& s) {
   const double damping = zeta > 0.0 ? std::sqrt(1.0 + zeta * zeta) - zeta : 1.0;
   e.critical_dt = damping * std::min(std::sqrt(mass / k_tr), std::sqrt(inertia / k_rot));
   e.dt = s.numerics.fixed_dt.value_or(s.numerics.safety_factor * e.critical_dt);
+  e.density_scaling = s.numerics.density_scaling;
+  e.equivalent_speed = std::sqrt(e.density_scaling) * s.loading.platen_speed;
 
   // Travel of the top platen: to the strain limit; cyclic adds unloading and reloading of each cycle,
   // with the cycle strains taken as target / (E / 3) (seed 001: macroscopic 49.4 GPa from particle 150 GPa).
@@ -119,6 +121,9 @@ std::string format_estimate(const SceneEstimate& e) {
   out += fmt::format("  {:<28} {:.4g} N/m\n", "bond kn-bar A (smallest)", e.bond_kn_area);
   out += fmt::format("  {:<28} {:.4g} s\n", "critical time step (bound)", e.critical_dt);
   out += fmt::format("  {:<28} {:.4g} s\n", "time step", e.dt);
+  if (e.density_scaling != 1.0)
+    out += fmt::format("  {:<28} {:g} (the inertia of a platen at {:.3g} m/s)\n", "density scaling", e.density_scaling,
+                       e.equivalent_speed);
   out += fmt::format("  {:<28} {:.4g} s\n", "simulated time (at most)", e.simulated_time);
   out += fmt::format("  {:<28} {:.4g}\n", "steps (at most)", e.steps);
   out += fmt::format("  {:<28} {:.1f} MiB\n", "memory (rough)", e.memory_bytes / (1024.0 * 1024.0));

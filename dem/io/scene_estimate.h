@@ -17,6 +17,8 @@ struct SceneEstimate {
   double contact_kn = 0.0;          // N/m, Kn = pi D E / 4 (seed 001)
   double bond_kn_area = 0.0;        // N/m, kn-bar * A of a bond between two smallest particles
   double critical_dt = 0.0;         // s, smallest particle with 12 bonded neighbours (VALIDATION_NOTES)
+  double density_scaling = 1.0;     // -, numerics.density_scaling (inertial / physical mass)
+  double equivalent_speed = 0.0;    // m/s, sqrt(s) x platen speed: the speed whose inertia the run has
   double dt = 0.0;                  // s, fixed_dt or safety_factor * critical_dt
   double simulated_time = 0.0;      // s, up to the strain limit (cyclic: plus unload/reload travel)
   double steps = 0.0;               // simulated_time / dt

@@ -209,6 +209,21 @@ TEST(IoEstimate, SimpleCubicCountAndCriticalStepMatchClosedForms) {
   EXPECT_DOUBLE_EQ(e.dt, 0.5 * e.critical_dt);
   EXPECT_DOUBLE_EQ(e.simulated_time, 0.02 * 0.1 / 0.03);
   EXPECT_FALSE(format_estimate(e).empty());
+  // Density scaling 16: the inertial mass x 16, so the critical step x 4 exactly (power-of-two scaling).
+  const Scene s16 = parse_scene(
+      "[specimen]\nlength = 0.1\nwidth = 0.1\nheight = 0.1\nmean_diameter = 0.01\npacking = \"simple_cubic\"\n"
+      "[material]\ndensity = 2000.0\nyoungs_modulus = 1e9\n[bonds]\nenabled = false\n[numerics]\nsafety_factor = 0.5\n"
+      "density_scaling = 16.0\n",
+      "cube16.toml");
+  const SceneEstimate e16 = estimate_scene(s16);
+  EXPECT_DOUBLE_EQ(e16.critical_dt, 4.0 * e.critical_dt);
+  EXPECT_DOUBLE_EQ(e16.equivalent_speed, 4.0 * 0.03);
+  EXPECT_NE(format_estimate(e16).find("density scaling"), std::string::npos);
+  EXPECT_EQ(format_estimate(e).find("density scaling"), std::string::npos);
+  EXPECT_THROW(parse_scene("[specimen]\nlength = 0.1\nwidth = 0.1\nheight = 0.1\nmean_diameter = 0.01\n"
+                           "packing = \"simple_cubic\"\n[material]\ndensity = 2000.0\nyoungs_modulus = 1e9\n"
+                           "[numerics]\ndensity_scaling = 0.5\n", "low.toml"),
+               SceneError);
 }
 
 TEST(IoScene, SpecimenFileIsReadInsteadOfGenesis) {

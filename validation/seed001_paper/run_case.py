@@ -19,7 +19,10 @@ from v2case import case_args, quantity, rockdem_run, write_result  # noqa: E402
 
 SCENE = os.path.join(HERE, "seed001.toml")
 ON_FILE = os.path.join(HERE, "seed001_on_file.toml")
-REDUCED = ["specimen.length=0.05", "specimen.width=0.05", "specimen.height=0.1", "loading.platen_speed=0.3"]
+# The calibration's reduced specimen, run as it was calibrated: 0.3 m/s with the physical inertia (density
+# scaling 1) and the step 0.3 x critical (seed001.toml itself has the default scene's 16 and 0.8).
+REDUCED = ["specimen.length=0.05", "specimen.width=0.05", "specimen.height=0.1", "loading.platen_speed=0.3",
+           "numerics.density_scaling=1", "numerics.safety_factor=0.3"]
 PAPER = {  # 001_*.txt as summarised in papers/README.md
     "E": 49.4e9, "UCS": 217.4e6, "peak_strain": 5.2e-3, "linear_end": 2.5e-3, "nu": 0.223, "nu_x": 0.220,
     "nu_y": 0.226, "breaks": 7082, "tensile_share": 5451 / 7082, "plane": 45.0, "tensile_peak": 45.0, "shear_peak": 30.0}

@@ -18,9 +18,11 @@ PAPER = {"E": 42.5e9, "UCS": 185.5e6, "nu": 0.22}  # 001_*.txt size study, avera
 MODES = {
     # Quick: 2 sizes x 1 seed on a 50 x 50 x 100 mm prism (D / width = 16-18 %, far above the paper's 9 %
     # threshold, so these numbers are not comparable to the paper: reported only), platen 0.3 m/s as in the
-    # calibration (seed001_paper/README.md).
+    # calibration (seed001_paper/README.md), with its physical inertia and step. Full: seed001.toml as it is
+    # (density scaling 16, safety 0.8, as scenes/default.toml).
     "quick": {"diameters": [0.008, 0.009], "seeds": [1], "sets": ["specimen.length=0.05", "specimen.width=0.05", "specimen.height=0.1",
-                                                           "loading.platen_speed=0.3"]},
+                                                           "loading.platen_speed=0.3", "numerics.density_scaling=1",
+                                                           "numerics.safety_factor=0.3"]},
     "full": {"diameters": [0.006, 0.0065, 0.007, 0.0075, 0.008, 0.0085, 0.009], "seeds": [1, 2, 3, 4, 5], "sets": []},
 }
 # Full mode, averages over all 35 runs against the paper's averages: tolerance 20 %. The calibration targets are
