@@ -5,7 +5,10 @@ target_compile_options(rockdem_options INTERFACE
   -Woverloaded-virtual -Wdouble-promotion -Wimplicit-fallthrough
   $<$<BOOL:${ROCKDEM_WERROR}>:-Werror>
   $<$<BOOL:${ROCKDEM_NATIVE}>:-march=native>
-  $<$<CONFIG:Release>:-O3>)
+  $<$<CONFIG:Release>:-O3>
+  # No code reads errno after a math call; without this flag std::sqrt may set it, which keeps the block
+  # kernel (model/contact_lanes.h) from being vectorised ("statement clobbers memory").
+  -fno-math-errno)
 if(ROCKDEM_SANITIZE)
   target_compile_options(rockdem_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                    -fno-sanitize-recover=undefined)

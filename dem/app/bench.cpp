@@ -157,6 +157,9 @@ void add_bench_command(CLI::App& app) {
       q = p;
       q.integration.fused_bonds = false;  // the bond law's own pass and output records (before 2026-12-14)
       others.push_back(run_variant("separate_bond_pass", bonded, q, *steps, *repeats));
+      q = p;
+      q.integration.simd_pairs = false;  // one pair at a time (pair_loop), as before 2026-12-15
+      others.push_back(run_variant("scalar_pairs", bonded, q, *steps, *repeats));
       others.push_back(run_variant("no_bonds", *lattice ? lattice_specimen(false, *side) : without_bonds(bonded), p, *steps, *repeats));
     }
     Simulation probe(bonded, p);

@@ -513,6 +513,7 @@ void Simulation::update_critical_dt() {
 // each chunk writes only its own outputs and partial sums.
 void Simulation::compute_forces() {
   ContactStepInfo ci{dt_, params_.integration.rotation, params_.integration.track_energy};
+  ci.lanes = params_.integration.simd_pairs;
   const bool fused = fused_ && bonds_.intact > 0;
   if (fused) {
     ci.bonds = &bonds_;

@@ -198,20 +198,37 @@ void wall_loop(const Law& law, const ParticleStore& p, const std::vector<Wall>& 
   }
 }
 
+template <class Law, bool Shear, bool Slip, bool Rot, bool Bonded>
+void pair_lanes(const Law& law, const ParticleStore& p, PairContacts& c, std::size_t begin, std::size_t end,
+                const ContactStepInfo& info, ContactDissipation& diss);  // model/contact_lanes.h
+
+// The block (SIMD) kernel where the law offers one (Law::kLanes), the pass carries bonds and the engine asks
+// for it, else pair_loop. Only with bonds: then nearly every candidate is active (bonded or touching), while
+// without bonds many candidates are apart, which pair_loop skips at the cost of a distance and the block
+// kernel computes in full (rockdem bench: no_bonds 2.4 x faster with pair_loop on the seed-001 specimen).
+template <class Law, bool Shear, bool Slip, bool Rot, bool Bonded>
+void pair_pass(const Law& law, const ParticleStore& p, PairContacts& c, std::size_t b, std::size_t e,
+               const ContactStepInfo& info, ContactDissipation& diss) {
+  if constexpr (Bonded && requires { Law::kLanes; }) {
+    if (info.lanes) return pair_lanes<Law, Shear, Slip, Rot, Bonded>(law, p, c, b, e, info, diss);
+  }
+  pair_loop<Law, Shear, Slip, Rot, Bonded>(law, p, c, b, e, info, diss);
+}
+
 // Pick the template instance for the scene's flags (pay only for what is used).
 template <class Law, bool Bonded>
 void dispatch_pair_flags(const Law& law, const ParticleStore& p, PairContacts& c, std::size_t b, std::size_t e,
                          const ContactStepInfo& info, ContactDissipation& diss) {
   const bool shear = law.mu > 0.0, slip = std::isfinite(law.mu);
   if (!shear) {
-    if (info.rotation) pair_loop<Law, false, false, true, Bonded>(law, p, c, b, e, info, diss);
-    else pair_loop<Law, false, false, false, Bonded>(law, p, c, b, e, info, diss);
+    if (info.rotation) pair_pass<Law, false, false, true, Bonded>(law, p, c, b, e, info, diss);
+    else pair_pass<Law, false, false, false, Bonded>(law, p, c, b, e, info, diss);
   } else if (slip) {
-    if (info.rotation) pair_loop<Law, true, true, true, Bonded>(law, p, c, b, e, info, diss);
-    else pair_loop<Law, true, true, false, Bonded>(law, p, c, b, e, info, diss);
+    if (info.rotation) pair_pass<Law, true, true, true, Bonded>(law, p, c, b, e, info, diss);
+    else pair_pass<Law, true, true, false, Bonded>(law, p, c, b, e, info, diss);
   } else {
-    if (info.rotation) pair_loop<Law, true, false, true, Bonded>(law, p, c, b, e, info, diss);
-    else pair_loop<Law, true, false, false, Bonded>(law, p, c, b, e, info, diss);
+    if (info.rotation) pair_pass<Law, true, false, true, Bonded>(law, p, c, b, e, info, diss);
+    else pair_pass<Law, true, false, false, Bonded>(law, p, c, b, e, info, diss);
   }
 }
 

@@ -23,6 +23,7 @@ struct ContactStepInfo {
   // null: the bonds have their own pass (BondLaw::compute) or there are none.
   BondStore* bonds = nullptr;
   double bond_inv_kappa = 1.0;  // ks-bar / kn-bar of the parallel bonds
+  bool lanes = true;            // the block (SIMD) kernel where the law has one (model/contact_lanes.h)
 };
 
 // Energy dissipated by one range of contacts during one step (J), and bonds of the fused pass that

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "model/contact_kernel.h"
+#include "model/contact_lanes.h"
 
 namespace rockdem {
 namespace {
@@ -27,6 +28,11 @@ struct LinearLaw {
     return {kn, ks, cn, cs_over_cn * cn};
   }
   double normal_force(const Pair& p, double delta) const { return p.kn * delta; }
+  // The same history in component form, for the block kernel (model/contact_lanes.h): hist += 1 du_s,
+  // F_s = -Ks hist.
+  static constexpr bool kLanes = true;
+  double shear_gain(const Pair& /*p*/) const { return 1.0; }
+  double shear_factor(const Pair& p) const { return -p.ks; }
   // The history is the incremental shear displacement u_s (rotated with the frame by the kernel).
   void add_shear(Vec3& hist, const Vec3& dus, const Pair& /*p*/) const { hist += dus; }
   Vec3 shear_force(const Vec3& hist, const Pair& p) const { return -p.ks * hist; }

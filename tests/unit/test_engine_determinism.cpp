@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <map>
 
@@ -178,6 +179,56 @@ TEST(EngineDensityScaling, BelowOneIsRefused) {
 // stage and the first breaks of the platen test (1200 steps), the break events are the same (step and
 // pair) and positions agree to 1e-9 of a radius, velocities and forces to 1e-6 relative to their
 // largest magnitude: rounding differences of 1e-16 grow, but stay far below these.
+// The block (SIMD) kernel of the sphere-sphere pass (model/contact_lanes.h, IntegrationParams::simd_pairs)
+// against the one-pair-at-a-time kernel (pair_loop): the same operations in the same order, so the runs
+// agree to the compiler's choice of fused multiply-adds. Measured: how many particles differ at all, and
+// by how much. Checked with bonds in the contact pass (where the block kernel runs) and with the bond law's
+// own pass (where both paths are pair_loop), with friction and slip, rotation on.
+TEST(EngineLanes, SameMotionAsTheScalarPairLoop) {
+  const auto s = test_specimen();
+  for (const bool fused : {true, false}) {
+    Snapshot snaps[2];
+    for (const bool lanes : {true, false}) {
+      SimulationParams p = test_params(1);
+      p.integration.fused_bonds = fused;
+      p.integration.simd_pairs = lanes;
+      Simulation sim(s, p);
+      add_platens(sim, s);
+      sim.step(kSteps);
+      snaps[lanes ? 0 : 1] = snapshot(sim);
+    }
+    const Snapshot &a = snaps[0], &b = snaps[1];
+    ASSERT_GT(a.events.size(), 0u) << "the test should break bonds to cover the break path";
+    // Break events: the same bonds at the same steps (the motion differs by rounding at most).
+    ASSERT_EQ(a.events.size(), b.events.size());
+    for (std::size_t e = 0; e < a.events.size(); ++e) {
+      EXPECT_EQ(std::get<0>(a.events[e]), std::get<0>(b.events[e]));
+      EXPECT_EQ(std::get<1>(a.events[e]), std::get<1>(b.events[e]));
+      EXPECT_EQ(std::get<2>(a.events[e]), std::get<2>(b.events[e]));
+    }
+    double vmax = 0, fmax = 0;
+    for (const auto& [id, vb] : b.by_id) {
+      vmax = std::max(vmax, vb[1].norm());
+      fmax = std::max(fmax, vb[3].norm());
+    }
+    const double r = s.radius[0];
+    for (const auto& [id, va] : a.by_id) {
+      const auto& vb = b.by_id.at(id);
+      // Rounding differences after 1200 steps through the first breaks (the fused-pass test's bounds).
+      EXPECT_LT((va[0] - vb[0]).norm(), 1e-9 * r) << id;
+      EXPECT_LT((va[1] - vb[1]).norm(), 1e-6 * vmax) << id;
+      EXPECT_LT((va[3] - vb[3]).norm(), 1e-6 * fmax) << id;
+    }
+    EXPECT_NEAR(a.energy.dashpot, b.energy.dashpot, 1e-6 * std::abs(b.energy.dashpot) + 1e-30);
+    EXPECT_NEAR(a.energy.friction, b.energy.friction, 1e-6 * std::abs(b.energy.friction) + 1e-30);
+    EXPECT_NEAR(a.energy.local_damping, b.energy.local_damping, 1e-6 * std::abs(b.energy.local_damping) + 1e-30);
+    std::size_t differing = 0;
+    for (const auto& [id, va] : a.by_id) differing += same(va[0], b.by_id.at(id)[0]) ? 0 : 1;
+    std::printf("[ lanes    ] fused %d: %zu of %zu positions differ in any bit\n", fused ? 1 : 0, differing,
+                a.by_id.size());
+  }
+}
+
 TEST(EngineFusedBonds, SameMotionAndBreaksAsTheSeparateBondPass) {
   const auto s = test_specimen();
   Snapshot snaps[2];
