@@ -56,8 +56,9 @@ struct IntegrationParams {
                                    // critical step grows by sqrt(s); the motion under a platen at speed v is
                                    // exactly that of the unscaled specimen under sqrt(s) v (time t sqrt(s)),
                                    // so the platen-speed (quasi-static) study decides how large s may be.
-  bool simd_pairs = true;           // the sphere-sphere pass in blocks of 8 pairs (model/contact_lanes.h) where
-                                   // the contact law has it; false: one pair at a time (pair_loop)
+  bool simd_pairs = true;          // the sphere-sphere pass in blocks of 8 pairs (model/contact_lanes.h) where
+                                   // the pass has bonds and the contact law has it; false: one pair at a time
+                                   // (pair_loop, which passes without bonds always use)
   bool fused_bonds = true;         // parallel bonds in the contact pass (one pass and one output record per
                                    // pair); false: the bond law's own pass (the reference path, tests)
 };
