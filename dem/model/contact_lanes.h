@@ -1,6 +1,6 @@
 #pragma once
-// The sphere-sphere pass of model/contact_kernel.h (pair_loop) computed on blocks of kLanes pairs at a time,
-// so that the compiler turns the arithmetic into SIMD instructions (AVX-512: eight doubles per register).
+// The sphere-sphere pass of model/contact_kernel.h (pair_loop) computed on blocks of kLaneWidth pairs at a
+// time, so that the compiler turns the arithmetic into SIMD instructions (AVX-512: eight doubles per register).
 // The physics and the order of every floating-point operation are those of pair_loop, contact_force,
 // FrameRotation::apply and kernel::parallel_bond_step; only the control flow differs:
 //   1. gather: a block's inputs (positions, velocities, spins, radii, masses, shear history, bond state) are
@@ -23,12 +23,12 @@
 
 namespace rockdem::kernel {
 
-constexpr int kLanes = 8;
+constexpr int kLaneWidth = 8;
 
 template <class Law, bool Shear, bool Slip, bool Rot, bool Bonded>
 void pair_lanes(const Law& law, const ParticleStore& p, PairContacts& c, std::size_t begin, std::size_t end,
                 const ContactStepInfo& info, ContactDissipation& diss) {
-  constexpr int W = kLanes;
+  constexpr int W = kLaneWidth;
   const Vec3* x = p.x.data();
   const Vec3* v = p.v.data();
   const Vec3* w = p.w.data();
