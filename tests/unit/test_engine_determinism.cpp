@@ -179,6 +179,30 @@ TEST(EngineDensityScaling, BelowOneIsRefused) {
 // stage and the first breaks of the platen test (1200 steps), the break events are the same (step and
 // pair) and positions agree to 1e-9 of a radius, velocities and forces to 1e-6 relative to their
 // largest magnitude: rounding differences of 1e-16 grow, but stay far below these.
+// Two runs of the same physics that differ in rounding only (another kernel, another summation): the same
+// break events (step and pair) after 1200 steps through the first breaks, positions within 1e-9 of a radius r,
+// velocities and forces within 1e-6 of their largest value.
+void expect_same_to_rounding(const Snapshot& a, const Snapshot& b, double r) {
+  ASSERT_GT(a.events.size(), 0u) << "the test should break bonds to cover the break path";
+  ASSERT_EQ(a.events.size(), b.events.size());
+  for (std::size_t e = 0; e < a.events.size(); ++e) {
+    EXPECT_EQ(std::get<0>(a.events[e]), std::get<0>(b.events[e]));
+    EXPECT_EQ(std::get<1>(a.events[e]), std::get<1>(b.events[e]));
+    EXPECT_EQ(std::get<2>(a.events[e]), std::get<2>(b.events[e]));
+  }
+  double vmax = 0, fmax = 0;
+  for (const auto& [id, vb] : b.by_id) {
+    vmax = std::max(vmax, vb[1].norm());
+    fmax = std::max(fmax, vb[3].norm());
+  }
+  for (const auto& [id, va] : a.by_id) {
+    const auto& vb = b.by_id.at(id);
+    EXPECT_LT((va[0] - vb[0]).norm(), 1e-9 * r) << id;
+    EXPECT_LT((va[1] - vb[1]).norm(), 1e-6 * vmax) << id;
+    EXPECT_LT((va[3] - vb[3]).norm(), 1e-6 * fmax) << id;
+  }
+}
+
 // The block (SIMD) kernel of the sphere-sphere pass (model/contact_lanes.h, IntegrationParams::simd_pairs)
 // against the one-pair-at-a-time kernel (pair_loop): the same operations in the same order, so the runs
 // agree to the compiler's choice of fused multiply-adds. Measured: how many particles differ at all, and
@@ -198,27 +222,7 @@ TEST(EngineLanes, SameMotionAsTheScalarPairLoop) {
       snaps[lanes ? 0 : 1] = snapshot(sim);
     }
     const Snapshot &a = snaps[0], &b = snaps[1];
-    ASSERT_GT(a.events.size(), 0u) << "the test should break bonds to cover the break path";
-    // Break events: the same bonds at the same steps (the motion differs by rounding at most).
-    ASSERT_EQ(a.events.size(), b.events.size());
-    for (std::size_t e = 0; e < a.events.size(); ++e) {
-      EXPECT_EQ(std::get<0>(a.events[e]), std::get<0>(b.events[e]));
-      EXPECT_EQ(std::get<1>(a.events[e]), std::get<1>(b.events[e]));
-      EXPECT_EQ(std::get<2>(a.events[e]), std::get<2>(b.events[e]));
-    }
-    double vmax = 0, fmax = 0;
-    for (const auto& [id, vb] : b.by_id) {
-      vmax = std::max(vmax, vb[1].norm());
-      fmax = std::max(fmax, vb[3].norm());
-    }
-    const double r = s.radius[0];
-    for (const auto& [id, va] : a.by_id) {
-      const auto& vb = b.by_id.at(id);
-      // Rounding differences after 1200 steps through the first breaks (the fused-pass test's bounds).
-      EXPECT_LT((va[0] - vb[0]).norm(), 1e-9 * r) << id;
-      EXPECT_LT((va[1] - vb[1]).norm(), 1e-6 * vmax) << id;
-      EXPECT_LT((va[3] - vb[3]).norm(), 1e-6 * fmax) << id;
-    }
+    expect_same_to_rounding(a, b, s.radius[0]);
     EXPECT_NEAR(a.energy.dashpot, b.energy.dashpot, 1e-6 * std::abs(b.energy.dashpot) + 1e-30);
     EXPECT_NEAR(a.energy.friction, b.energy.friction, 1e-6 * std::abs(b.energy.friction) + 1e-30);
     EXPECT_NEAR(a.energy.local_damping, b.energy.local_damping, 1e-6 * std::abs(b.energy.local_damping) + 1e-30);
@@ -242,25 +246,7 @@ TEST(EngineFusedBonds, SameMotionAndBreaksAsTheSeparateBondPass) {
     snaps[fused ? 0 : 1] = snapshot(sim);
   }
   const Snapshot &a = snaps[0], &b = snaps[1];
-  ASSERT_GT(a.events.size(), 0u) << "the test should break bonds to cover the break path";
-  ASSERT_EQ(a.events.size(), b.events.size());
-  for (std::size_t e = 0; e < a.events.size(); ++e) {
-    EXPECT_EQ(std::get<0>(a.events[e]), std::get<0>(b.events[e]));
-    EXPECT_EQ(std::get<1>(a.events[e]), std::get<1>(b.events[e]));
-    EXPECT_EQ(std::get<2>(a.events[e]), std::get<2>(b.events[e]));
-  }
-  double vmax = 0, fmax = 0;
-  for (const auto& [id, va] : b.by_id) {
-    vmax = std::max(vmax, va[1].norm());
-    fmax = std::max(fmax, va[3].norm());
-  }
-  const double r = s.radius[0];
-  for (const auto& [id, va] : a.by_id) {
-    const auto& vb = b.by_id.at(id);
-    EXPECT_LT((va[0] - vb[0]).norm(), 1e-9 * r) << id;
-    EXPECT_LT((va[1] - vb[1]).norm(), 1e-6 * vmax) << id;
-    EXPECT_LT((va[3] - vb[3]).norm(), 1e-6 * fmax) << id;
-  }
+  expect_same_to_rounding(a, b, s.radius[0]);
   EXPECT_NEAR(a.energy.boundary_work, b.energy.boundary_work, 1e-6 * std::abs(b.energy.boundary_work));
   EXPECT_NEAR(a.energy.dashpot, b.energy.dashpot, 1e-6 * std::abs(b.energy.dashpot) + 1e-30);
 }
