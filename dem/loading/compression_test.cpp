@@ -248,11 +248,13 @@ class CompressionTest {
 
 void CompressionTest::setup() {
   const auto t0 = Clock::now();
-  specimen_ = specimen_from_scene(s_, &genesis_);
+  // The genesis runs on the experiment's threads (--threads overrides numerics.threads for both: ensemble
+  // ranks with one thread each must not start an all-core genesis each).
+  threads_ = opt_.threads >= 0 ? opt_.threads : s_.numerics.threads;
+  specimen_ = specimen_from_scene(s_, &genesis_, threads_);
   genesis_s_ = seconds_since(t0);
   if (specimen_.provenance.code_version.empty())
     specimen_.provenance.code_version = fmt::format("rockdem {} ({})", kVersion, kGitRevision);
-  threads_ = opt_.threads >= 0 ? opt_.threads : s_.numerics.threads;
   sim_ = std::make_unique<Simulation>(specimen_, simulation_params(s_, threads_));
 
   // Platens touch the outermost particles: the bottom one fixed, the top one driven by the protocol.
@@ -644,6 +646,7 @@ void CompressionTest::summarise(RunResult& r) {
     S.set("specimen.genesis.floaters_removed", genesis_.floaters_removed);
     S.set("specimen.genesis.radius_scale", genesis_.radius_scale);
     S.set("specimen.genesis.steps", genesis_.steps);
+    S.set("specimen.genesis.threads", genesis_.threads);
   }
   S.set("specimen.packing", specimen_.provenance.packing);
   S.set("specimen.seed", specimen_.provenance.seed);

@@ -48,7 +48,7 @@ StrengthModel strength_model_from_scene(const Scene& s) {
   return m;
 }
 
-Specimen specimen_from_scene(const Scene& s, RandomDensePackingReport* report) {
+Specimen specimen_from_scene(const Scene& s, RandomDensePackingReport* report, int threads) {
   Specimen sp;
   if (!s.specimen.file.empty()) {
     sp = read_specimen(s.specimen.file);
@@ -70,7 +70,7 @@ Specimen specimen_from_scene(const Scene& s, RandomDensePackingReport* report) {
     p.bond_gap_tolerance = 0.5 * s.bonds.gap_tolerance;
     p.strengths = strength_model_from_scene(s);
     p.seed = s.specimen.seed;
-    p.engine.integration.threads = s.numerics.threads;
+    p.engine.integration.threads = threads >= 0 ? threads : s.numerics.threads;
     sp = random_dense_packing(p, report);
     sp.provenance.parameters = s.resolved_toml();
   } else {

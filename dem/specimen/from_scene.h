@@ -15,6 +15,8 @@ struct RandomDensePackingReport;
 
 // Builds (or reads) the specimen. Bonds are dropped when bonds.enabled is false. For a random dense
 // packing, `report` (if given) receives the genesis report (porosity, coordination, locked-in stress...).
-Specimen specimen_from_scene(const Scene& scene, RandomDensePackingReport* report = nullptr);
+// The genesis runs on `threads` OpenMP threads (0: all cores; < 0: the scene's numerics.threads), as the
+// experiment does; the specimen is the same for any thread count.
+Specimen specimen_from_scene(const Scene& scene, RandomDensePackingReport* report = nullptr, int threads = -1);
 
 }  // namespace rockdem

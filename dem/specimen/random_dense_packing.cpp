@@ -147,6 +147,7 @@ class Genesis {
     std::iota(loose.id.begin(), loose.id.end(), 0u);
     loose.box = p_.box;
     sim_ = std::make_unique<Simulation>(loose, p_.engine);
+    rep_.threads = sim_->threads();
     add_walls();
 
     // Growth to the final radii (seed 001 "particle growing").

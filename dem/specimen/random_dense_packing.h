@@ -66,6 +66,7 @@ struct RandomDensePackingReport {
   double unbalanced_ratio = 0.0;  // at the end of stabilisation
   int stress_iterations = 0;      // servo updates (chunks of 50 steps)
   std::int64_t steps = 0;         // engine steps in all
+  int threads = 0;                // OpenMP threads the genesis engine ran on (the specimen does not depend on it)
   double wall_seconds = 0.0;      // genesis time (steady clock; for reports only)
   // Of the final (bonded) specimen, without walls, gap tolerance = bond gap tolerance; metrics.floaters
   // counts sphere-sphere contacts only, so it includes particles that a wall held in genesis.

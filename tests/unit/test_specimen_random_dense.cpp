@@ -1,7 +1,9 @@
 // Random dense packing by radius growth on the engine: the stated targets (stress, balance, particle count
 // from the porosity, size distribution) are reached, the packing is geometrically sound, and it is
 // reproducible from its seed.
+#include "io/scene.h"
 #include "specimen/contact_pairs.h"
+#include "specimen/from_scene.h"
 #include "specimen/random_dense_packing.h"
 #include "specimen/sample_statistics.h"
 
@@ -9,6 +11,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <numbers>
 
@@ -128,6 +131,24 @@ TEST(SpecimenRandomDense, SameSeedSameSpecimenOtherSeedOther) {
   const auto& c = genesis(1);
   EXPECT_TRUE(c.specimen.size() != b.size() ||
               std::memcmp(c.specimen.position.data(), b.position.data(), b.size() * sizeof(Vec3)) != 0);
+}
+
+// `rockdem run --threads N` passes N to the genesis as well as to the experiment (specimen_from_scene's
+// threads): before, the genesis took the scene's numerics.threads (0 = all cores), so the one-thread ranks of
+// an ensemble each started an all-core genesis. The specimen is the same for any thread count.
+TEST(SpecimenRandomDense, GenesisRunsOnTheThreadsItIsGiven) {
+  // scenes/default.toml on a small prism (as small_params: 30 x 30 x 60 mm, porosity 0.45), 2 threads asked.
+  const auto source = std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
+  const Scene scene = load_scene((source / "scenes/default.toml").string(),
+                                 {"specimen.length=0.03", "specimen.width=0.03", "specimen.height=0.06",
+                                  "specimen.target_porosity=0.45", "specimen.seed=4", "numerics.threads=2"});
+  RandomDensePackingReport one, scene_threads;
+  const Specimen a = specimen_from_scene(scene, &one, 1);
+  const Specimen b = specimen_from_scene(scene, &scene_threads);
+  EXPECT_EQ(one.threads, 1);
+  EXPECT_EQ(scene_threads.threads, 2);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), b.size() * sizeof(Vec3)), 0);
 }
 
 TEST(SpecimenRandomDense, BadParametersAreRefusedWithTheirValue) {
