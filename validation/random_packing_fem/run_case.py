@@ -22,6 +22,9 @@ import vlib  # noqa: E402
 import lattice as lt  # noqa: E402
 
 SEED001 = HERE.parent.parent / "scenes" / "default.toml"
+# The same scene on a stored specimen (specimen.file; no genesis keys): the second run of each size reads the
+# first run's run.h5, so each specimen is generated once. Its numerics are set to those of default.toml below.
+ON_FILE = HERE.parent / "seed001_paper" / "seed001_on_file.toml"
 
 
 def scene(L, H, D, friction, strain, snapshots=8):
@@ -36,11 +39,20 @@ def scene(L, H, D, friction, strain, snapshots=8):
             "numerics.threads=1"]
 
 
-def run(args, name, overrides):
+def on_file(specimen):
+    """Overrides that turn ON_FILE into default.toml on the stored `specimen` (the run.h5 of a default.toml run)."""
+    import tomllib
+    num = tomllib.loads(SEED001.read_text())["numerics"]
+    return [f"specimen.file={specimen}", f"numerics.safety_factor={num['safety_factor']!r}",
+            f"numerics.density_scaling={num['density_scaling']!r}", f"numerics.local_damping={num['local_damping']!r}"]
+
+
+def run(args, name, overrides, specimen=None):
     folder = args.out / name
     folder.mkdir(parents=True, exist_ok=True)
-    cmd = [vlib.rockdem(args.build), "run", SEED001, "--out", folder, "--quiet", "--threads", "1"]
-    for o in overrides:
+    scene_file = SEED001 if specimen is None else ON_FILE
+    cmd = [vlib.rockdem(args.build), "run", scene_file, "--out", folder, "--quiet", "--threads", "1"]
+    for o in overrides + ([] if specimen is None else on_file(specimen)):
         cmd += ["--set", o]
     t = vlib.run(cmd, log=folder / "rockdem.log")
     return t, json.loads((folder / "summary.json").read_text()), folder
@@ -65,7 +77,7 @@ def body(args, res):
         E0 = m0["E"] * area_e / (L * L)      # stress over the prism's section L x B, as the FEM's
         nu0 = m0["nu"]
         # (3) seed-001 platens
-        t1, s1, f1 = run(args, f"{tag}_mu05", scene(L, H, D, 0.5, strain))
+        t1, s1, f1 = run(args, f"{tag}_mu05", scene(L, H, D, 0.5, strain), specimen=f0 / "run.h5")
         m1 = lt.measure(f1)
         with h5py.File(f1 / "run.h5", "r", swmr=True) as f:
             ser = f["series"][()]

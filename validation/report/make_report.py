@@ -4,14 +4,23 @@
     /usr/bin/python3 validation/report/make_report.py --build build/release \
         --out build/release/validation/report [--mode quick|full] [--run] [--cases a,b]
 
-With --run, every case's run_case.py (validation/<case>/run_case.py) runs first, one after the other, writing
-to BUILD/validation/<case>; a case that crashes or writes no result.json is listed as failing. Failing
+With --run, every case's run_case.py (validation/<case>/run_case.py) runs first, writing to
+BUILD/validation/<case>; a case that crashes or writes no result.json is listed as failing. Failing
 comparisons are shown in red, never hidden. Exit status 1 if any case fails.
+
+The cases run in a pool of --jobs workers (default: the machine's cores). Every rockdem run inside a case is
+single-threaded (the cases say `--threads 1`), so the pool is what keeps the cores busy. An ensemble case
+(ENSEMBLES: the size study) runs as --jobs ranks of itself, each a task of the pool, with its rank and size in
+ROCKDEM_ENSEMBLE_RANK / ROCKDEM_ENSEMBLE_SIZE (what mpirun's variables are to it). Tasks start longest first
+(COST_HINT_S), so that the longest does not start last. Results do not depend on --jobs: each run is
+deterministic and single-threaded.
 """
 import argparse
+import concurrent.futures
 import datetime
 import html
 import json
+import os
 import pathlib
 import shutil
 import subprocess
@@ -22,6 +31,58 @@ HERE = pathlib.Path(__file__).resolve().parent
 VALIDATION = HERE.parent
 sys.path.insert(0, str(HERE))
 import vlib  # noqa: E402
+
+
+# Cases that run as an ensemble of ranks (validation/size_study/README.md).
+ENSEMBLES = {"size_study"}
+# Run time of each case on one core, in seconds, measured on the 2-core machine (the case READMEs); used
+# only to start the longest tasks first. A case missing here counts as 60 s.
+COST_HINT_S = {
+    "quick": {"convergence": 60, "lattice_elasticity": 50, "random_packing_fem": 10, "seed000_kaiser": 50,
+              "seed001_paper": 35, "size_study": 37, "stability": 60, "strength_sampling": 4},
+    "full": {"convergence": 435, "lattice_elasticity": 140, "random_packing_fem": 600, "seed000_kaiser": 600,
+             "seed001_paper": 451, "size_study": 4500, "stability": 60, "strength_sampling": 60},
+}
+
+
+def run_tasks(cases, build, mode, jobs):
+    """Runs every case (ensembles as `jobs` ranks) in a pool of `jobs` workers; returns {case: runner record}."""
+    tasks = []
+    for d in cases:
+        ranks = jobs if d.name in ENSEMBLES else 1
+        for r in range(ranks):
+            tasks.append((COST_HINT_S[mode].get(d.name, 60) / ranks, d, r, ranks))
+    tasks.sort(key=lambda t: -t[0])
+    t_start = time.perf_counter()
+
+    def one(task):
+        _, d, rank, ranks = task
+        cout = build / "validation" / d.name
+        env = dict(os.environ)
+        if ranks > 1:
+            env.update(ROCKDEM_ENSEMBLE_RANK=str(rank), ROCKDEM_ENSEMBLE_SIZE=str(ranks))
+        tag = f" rank {rank} of {ranks}" if ranks > 1 else ""
+        print(f"[make_report] running {d.name}{tag} ({mode}) ...", flush=True)
+        t0 = time.perf_counter()
+        r = subprocess.run([sys.executable, str(d / "run_case.py"), "--build", str(build), "--out", str(cout),
+                            "--mode", mode], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+        t1 = time.perf_counter()
+        (cout / (f"run_case.rank{rank}.log" if ranks > 1 else "run_case.log")).write_text(r.stdout)
+        print(f"[make_report]   {d.name}{tag}: exit {r.returncode} in {t1 - t0:.1f} s "
+              f"({t1 - t_start:.0f} s since the start)", flush=True)
+        return d.name, rank, r.returncode, t0, t1, r.stdout[-4000:]
+
+    runs = {}
+    with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
+        for name, rank, rc, t0, t1, tail in pool.map(one, tasks):
+            e = runs.setdefault(name, {"returncode": 0, "start": t0, "end": t1, "log_tail": ""})
+            e["returncode"] = rc if rc != 0 else e["returncode"]
+            e["start"], e["end"] = min(e["start"], t0), max(e["end"], t1)
+            if rank == 0:
+                e["log_tail"] = tail
+    for e in runs.values():
+        e["wall_s"] = e.pop("end") - e.pop("start")
+    return runs
 
 
 def case_dirs():
@@ -48,6 +109,8 @@ def main():
     p.add_argument("--mode", choices=["quick", "full"], default="quick")
     p.add_argument("--run", action="store_true", help="run every case first")
     p.add_argument("--cases", default="", help="comma-separated subset of case names")
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                   help="cases (and ensemble ranks) run at the same time (default: the number of cores)")
     a = p.parse_args()
     build = pathlib.Path(a.build).resolve()
     out = pathlib.Path(a.out).resolve()
@@ -57,20 +120,18 @@ def main():
 
     runs = {}
     if a.run:
+        if a.jobs < 1:
+            p.error(f"--jobs {a.jobs}: expected at least 1")
         for d in cases:
             cout = build / "validation" / d.name
             cout.mkdir(parents=True, exist_ok=True)
             rj = cout / "result.json"
             if rj.exists():
                 rj.unlink()
-            print(f"[make_report] running {d.name} ({a.mode}) ...", flush=True)
-            t0 = time.perf_counter()
-            r = subprocess.run([sys.executable, str(d / "run_case.py"), "--build", str(build), "--out", str(cout),
-                                "--mode", a.mode], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-            (cout / "run_case.log").write_text(r.stdout)
-            runs[d.name] = {"returncode": r.returncode, "wall_s": time.perf_counter() - t0,
-                            "log_tail": r.stdout[-4000:]}
-            print(f"[make_report]   {d.name}: exit {r.returncode} in {runs[d.name]['wall_s']:.1f} s", flush=True)
+        t0 = time.perf_counter()
+        runs = run_tasks(cases, build, a.mode, a.jobs)
+        wall = time.perf_counter() - t0
+        print(f"[make_report] all cases ran in {wall:.0f} s with {a.jobs} jobs", flush=True)
 
     report = {"generated": datetime.datetime.now().isoformat(timespec="seconds"), "mode": a.mode,
               "build": str(build), "cases": []}
@@ -100,6 +161,9 @@ def main():
 
     report["pass"] = all(c.get("pass") for c in report["cases"]) and bool(report["cases"])
     report["total_run_time_s"] = sum(c.get("run_time_s") or 0 for c in report["cases"])
+    if a.run:
+        report["jobs"] = a.jobs
+        report["wall_time_s"] = wall
     (out / "report.json").write_text(json.dumps(vlib.clean_json(report), indent=2, allow_nan=False))
     (out / "report.html").write_text(render(report))
     n_fail = sum(1 for c in report["cases"] if not c.get("pass"))
@@ -131,7 +195,9 @@ def render(report):
          f"<style>{CSS}</style></head><body>"]
     h.append(f"<h1>rockdem validation report {badge(report['pass'])}</h1>")
     h.append(f"<p>Generated {report['generated']}, mode <b>{report['mode']}</b>, build {html.escape(report['build'])}; "
-             f"total case run time {report['total_run_time_s']:.1f} s.</p>")
+             f"total case run time {report['total_run_time_s']:.1f} s"
+             + (f", {report['wall_time_s']:.0f} s of wall time with {report['jobs']} jobs" if "jobs" in report else "")
+             + ".</p>")
     h.append("<h2>Summary</h2><table><tr><th class=l>case</th><th class=l>title</th><th>quantities</th>"
              "<th>failing</th><th>run time (s)</th><th>result</th></tr>")
     for c in report["cases"]:

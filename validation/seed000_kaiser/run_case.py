@@ -18,8 +18,12 @@ sys.path.insert(0, os.path.join(os.path.dirname(HERE), "seed001_paper"))
 from v2case import case_args, quantity, rockdem_run, write_result  # noqa: E402
 SCENE = os.path.join(HERE, "seed000_kaiser.toml")
 MONO = os.path.join(HERE, "seed000_monotonic.toml")
-# Quick: a 35 x 35 x 70 mm prism (234 spheres, D / width = 20 %); full: the 100 x 100 x 200 mm prism of seed 001.
-MODES = {"quick": ["specimen.length=0.035", "specimen.width=0.035", "specimen.height=0.07"], "full": []}
+# Quick: a 35 x 35 x 70 mm prism (234 spheres, D / width = 20 %), physical inertia, dt = 0.6 x critical; full: the
+# 100 x 100 x 200 mm prism of seed 001 (about 8000 spheres) with scenes/default.toml's density scaling 16 and
+# safety 0.8 (the inertia of a 0.12 m/s test, validation/convergence and docs/performance.md "The default scene";
+# without them the two runs take about 25 core-minutes).
+MODES = {"quick": ["specimen.length=0.035", "specimen.width=0.035", "specimen.height=0.07"],
+         "full": ["numerics.density_scaling=16", "numerics.safety_factor=0.8"]}
 # FR tolerance 0.1: the onset needs 3 events, and the stress rises by a few percent of the previous maximum while
 # they accumulate once breaking resumes; rocks show FR falling below 1 near the peak (felicity effect, Lavrov
 # 2003), so a deviation beyond 10 % is a physical finding, not noise.
@@ -55,11 +59,9 @@ def main():
     pre = sm["results"]["breaks_before_peak"]
     quantities.append(q("share of AE events before the peak", "-", None, "seed 000: AE rises with stress", pre / max(1, sm["results"]["breaks_total"]),
                         None, None, None, tm))
-    # Work-around of a library bug (loading/cyclic.cpp applies the post-peak stop while unloading, so the first
-    # unload below 0.8 x the peak ends the test; README.md): the post-peak stop is pushed below the holding stress
-    # (fraction 0.005 < 2 MPa / UCS) and the run is ended instead by a strain limit 1.3 x the monotonic peak strain.
-    sets = MODES[a.mode] + [f"loading.cyclic.reference_strength={ucs:.6e}", "loading.post_peak_fraction=0.005",
-                            f"loading.strain_limit={1.3 * sm['results']['peak_strain']:.6e}"]
+    # The cyclic run stops at the scene's 0.8 x the peak of its final loading (loading/cyclic.cpp: the post-peak
+    # stop compares with the peak of the branch being loaded, so an unload is not taken for failure).
+    sets = MODES[a.mode] + [f"loading.cyclic.reference_strength={ucs:.6e}"]
     rc_c, sc, serc, tc = run(a.build, SCENE, os.path.join(a.out, "cyclic"), sets)
     quantities.append(q("cyclic run completed (exit 0)", "-", 0, "expected outcome", rc_c, rc_c, 0, rc_c == 0, tc, "absolute"))
     cyc = serc["cycle"]

@@ -4,7 +4,8 @@
 D = 6, 6.5, ..., 9 mm, 5 specimens (seeds 1..5) each, on the seed-001 scene with the calibrated micro-parameters
 (../seed001_paper/seed001.toml). Ensemble: the rank and size come from the environment that mpirun sets
 (OMPI_COMM_WORLD_RANK/SIZE for Open MPI, PMI_RANK/SIZE for MPICH and Intel MPI); without them rank 0 of 1.
-Rank r runs the runs i = r, r + size, r + 2 size, ... (in turn), each writing OUT/runs/<name>/summary.json;
+Rank r runs its share of the runs in turn (assign(): longest first to the least loaded rank, the same table on every
+rank), each writing OUT/runs/<name>/summary.json;
 rank 0 then waits for every summary in the shared output folder, gathers them and writes result.json.
 So `mpirun -np N run_case.py ...` and a plain `run_case.py ...` produce the same result.
 """
@@ -18,12 +19,15 @@ PAPER = {"E": 42.5e9, "UCS": 185.5e6, "nu": 0.22}  # 001_*.txt size study, avera
 MODES = {
     # Quick: 2 sizes x 1 seed on a 50 x 50 x 100 mm prism (D / width = 16-18 %, far above the paper's 9 %
     # threshold, so these numbers are not comparable to the paper: reported only), platen 0.3 m/s as in the
-    # calibration (seed001_paper/README.md), with its physical inertia and step. Full: seed001.toml as it is
-    # (density scaling 16, safety 0.8, as scenes/default.toml).
+    # calibration (seed001_paper/README.md), with its physical inertia and step. Full: seed001.toml (safety 0.8,
+    # as scenes/default.toml) with density scaling 64 instead of 16, the inertia of a 0.24 m/s test, which halves
+    # the loading: on the seed-001 specimen s = 64 against 16 gave UCS 223.0 / 222.8 MPa, E 49.72 / 49.72 GPa,
+    # nu 0.389 / 0.389, kinetic energy <= 0.46 % of the strain energy before the peak (README.md).
     "quick": {"diameters": [0.008, 0.009], "seeds": [1], "sets": ["specimen.length=0.05", "specimen.width=0.05", "specimen.height=0.1",
                                                            "loading.platen_speed=0.3", "numerics.density_scaling=1",
                                                            "numerics.safety_factor=0.3"]},
-    "full": {"diameters": [0.006, 0.0065, 0.007, 0.0075, 0.008, 0.0085, 0.009], "seeds": [1, 2, 3, 4, 5], "sets": []},
+    "full": {"diameters": [0.006, 0.0065, 0.007, 0.0075, 0.008, 0.0085, 0.009], "seeds": [1, 2, 3, 4, 5],
+             "sets": ["numerics.density_scaling=64"]},
 }
 # Full mode, averages over all 35 runs against the paper's averages: tolerance 20 %. The calibration targets are
 # the paper's single D = 7 mm specimen (E 49.4 GPa, UCS 217.4 MPa), which lies 16-17 % above the paper's own
@@ -32,10 +36,24 @@ AVG_TOL = 0.20
 
 
 def rank_size():
-    for r, s in (("OMPI_COMM_WORLD_RANK", "OMPI_COMM_WORLD_SIZE"), ("PMI_RANK", "PMI_SIZE")):
+    # Open MPI, MPICH / Intel MPI, and validation/report/make_report.py's pool (--jobs ranks).
+    for r, s in (("OMPI_COMM_WORLD_RANK", "OMPI_COMM_WORLD_SIZE"), ("PMI_RANK", "PMI_SIZE"),
+                 ("ROCKDEM_ENSEMBLE_RANK", "ROCKDEM_ENSEMBLE_SIZE")):
         if r in os.environ and s in os.environ:
             return int(os.environ[r]), int(os.environ[s])
     return 0, 1
+
+
+def assign(runs, size):
+    """The rank of each run: longest first to the least loaded rank (ties: the lower rank), with the cost of a run
+    taken as D^-4 (particles D^-3, steps D^-1). Every rank computes the same table, so no rank needs to talk."""
+    load = [0.0] * size
+    owner = [0] * len(runs)
+    for i in sorted(range(len(runs)), key=lambda i: (runs[i][0], i)):
+        r = min(range(size), key=lambda k: (load[k], k))
+        owner[i] = r
+        load[r] += runs[i][0] ** -4
+    return owner
 
 
 def q(name, unit, ref, src, meas, err, tol, ok, t, kind=None):
@@ -61,8 +79,9 @@ def main():
     t_case = time.time()
     os.makedirs(os.path.join(a.out, "runs"), exist_ok=True)
     name = lambda d, s: f"D{d * 1e3:.1f}mm_seed{s}"
+    owner = assign(runs, size)
     for i, (d, s) in enumerate(runs):
-        if i % size != rank:
+        if owner[i] != rank:
             continue
         out = os.path.join(a.out, "runs", name(d, s))
         cmd = [os.path.join(a.build, "bin", "rockdem"), "run", SCENE, "--out", out, "--quiet", "--threads", "1",

@@ -27,7 +27,8 @@ SPECIMENS = {
         ("normal_fcc", "scenes/seed000_regular.toml", [], NORMAL),
     ],
     "full": [
-        ("weibull_random_dense", "scenes/default.toml", [], WEIBULL),
+        # one thread: the genesis is single-threaded, as every run in the report's pool (the specimen is the same)
+        ("weibull_random_dense", "scenes/default.toml", ["numerics.threads=1"], WEIBULL),
         ("weibull_fcc", "validation/strength_sampling/weibull_fcc.toml", [], WEIBULL),
         ("normal_fcc", "scenes/seed000_regular.toml", [], NORMAL),
         ("normal_fcc_seed2", "scenes/seed000_regular.toml", ["specimen.seed=2"], NORMAL),
