@@ -90,13 +90,14 @@ SceneEstimate estimate_scene(const Scene& s) {
     }
   }
   e.steps = std::ceil(e.simulated_time / e.dt);
+  e.genesis_steps = sp.packing == Packing::RandomDense && sp.file.empty() ? kRandomDenseGenesisSteps : 0.0;
   // Per particle: ~40 doubles of state and ~14 neighbour pairs of 16 bytes; per bond: ~24 doubles.
   e.memory_bytes = e.particles * (40 * 8 + 14 * 16) + e.bonds * 24 * 8;
   return e;
 }
 
 double estimated_run_seconds(const SceneEstimate& e) {
-  return e.particles * e.steps / kParticleStepsPerSecondOneThread;
+  return e.particles * (e.genesis_steps + e.steps) / kParticleStepsPerSecondOneThread;
 }
 
 std::string resource_problem(const SceneEstimate& e) {
@@ -126,8 +127,10 @@ std::string format_estimate(const SceneEstimate& e) {
                        e.equivalent_speed);
   out += fmt::format("  {:<28} {:.4g} s\n", "simulated time (at most)", e.simulated_time);
   out += fmt::format("  {:<28} {:.4g}\n", "steps (at most)", e.steps);
+  if (e.genesis_steps > 0.0) out += fmt::format("  {:<28} {:.4g}\n", "genesis steps (rough)", e.genesis_steps);
   out += fmt::format("  {:<28} {:.1f} MiB\n", "memory (rough)", e.memory_bytes / (1024.0 * 1024.0));
-  out += fmt::format("  {:<28} {:.3g} s ({:.3g} h, one thread at {:.2g} particle-steps/s)\n", "run time (rough)",
+  out += fmt::format("  {:<28} {:.3g} s ({:.3g} h, one thread at {:.2g} particle-steps/s, to the strain limit)\n",
+                     "run time (rough)",
                      estimated_run_seconds(e), estimated_run_seconds(e) / 3600.0, kParticleStepsPerSecondOneThread);
   return out;
 }

@@ -209,6 +209,9 @@ TEST(IoEstimate, SimpleCubicCountAndCriticalStepMatchClosedForms) {
   EXPECT_DOUBLE_EQ(e.dt, 0.5 * e.critical_dt);
   EXPECT_DOUBLE_EQ(e.simulated_time, 0.02 * 0.1 / 0.03);
   EXPECT_FALSE(format_estimate(e).empty());
+  // A lattice needs no genesis steps; the run time counts the experiment's steps only.
+  EXPECT_EQ(e.genesis_steps, 0.0);
+  EXPECT_DOUBLE_EQ(estimated_run_seconds(e), e.particles * e.steps / kParticleStepsPerSecondOneThread);
   // Density scaling 16: the inertial mass x 16, so the critical step x 4 exactly (power-of-two scaling).
   const Scene s16 = parse_scene(
       "[specimen]\nlength = 0.1\nwidth = 0.1\nheight = 0.1\nmean_diameter = 0.01\npacking = \"simple_cubic\"\n"
@@ -224,6 +227,15 @@ TEST(IoEstimate, SimpleCubicCountAndCriticalStepMatchClosedForms) {
                            "packing = \"simple_cubic\"\n[material]\ndensity = 2000.0\nyoungs_modulus = 1e9\n"
                            "[numerics]\ndensity_scaling = 0.5\n", "low.toml"),
                SceneError);
+}
+
+TEST(IoEstimate, RandomDenseGenesisIsCountedInTheRunTime) {
+  // The default scene: a random dense genesis of about 6600 spheres before the loading; the estimate adds
+  // kRandomDenseGenesisSteps to the experiment's steps (73 050 measured for this specimen).
+  const SceneEstimate e = estimate_scene(load_scene(scene_path("default.toml")));
+  EXPECT_EQ(e.genesis_steps, kRandomDenseGenesisSteps);
+  EXPECT_DOUBLE_EQ(estimated_run_seconds(e), e.particles * (e.genesis_steps + e.steps) / kParticleStepsPerSecondOneThread);
+  EXPECT_NE(format_estimate(e).find("genesis steps"), std::string::npos);
 }
 
 TEST(IoScene, SpecimenFileIsReadInsteadOfGenesis) {
