@@ -2,7 +2,7 @@
 """Collects every validation case's result.json into report.json and report.html.
 
     /usr/bin/python3 validation/report/make_report.py --build build/release \
-        --out build/release/validation/report [--mode quick|full] [--run] [--cases a,b]
+        --out build/release/validation/report [--mode quick|full] [--run] [--cases a,b] [--jobs N]
 
 With --run, every case's run_case.py (validation/<case>/run_case.py) runs first, writing to
 BUILD/validation/<case>; a case that crashes or writes no result.json is listed as failing. Failing
