@@ -35,13 +35,13 @@ import vlib  # noqa: E402
 
 # Cases that run as an ensemble of ranks (validation/size_study/README.md).
 ENSEMBLES = {"size_study"}
-# Run time of each case on one core, in seconds, measured on the 2-core machine (the case READMEs); used
-# only to start the longest tasks first. A case missing here counts as 60 s.
+# Run time of each case on one core, in seconds, measured on the 2-core machine (validation/README.md, "Run
+# times", 2026-12-15); used only to start the longest tasks first. A case missing here counts as 60 s.
 COST_HINT_S = {
-    "quick": {"convergence": 60, "lattice_elasticity": 50, "random_packing_fem": 10, "seed000_kaiser": 50,
-              "seed001_paper": 35, "size_study": 37, "stability": 60, "strength_sampling": 4},
-    "full": {"convergence": 435, "lattice_elasticity": 140, "random_packing_fem": 600, "seed000_kaiser": 600,
-             "seed001_paper": 451, "size_study": 4500, "stability": 60, "strength_sampling": 60},
+    "quick": {"convergence": 32, "lattice_elasticity": 33, "random_packing_fem": 4, "seed000_kaiser": 9,
+              "seed001_paper": 24, "size_study": 16, "stability": 37, "strength_sampling": 3},
+    "full": {"convergence": 389, "lattice_elasticity": 114, "random_packing_fem": 395, "seed000_kaiser": 122,
+             "seed001_paper": 383, "size_study": 5356, "stability": 38, "strength_sampling": 86},
 }
 
 
