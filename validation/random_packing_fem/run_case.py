@@ -39,12 +39,34 @@ def scene(L, H, D, friction, strain, snapshots=8):
             "numerics.threads=1"]
 
 
+# default.toml's keys that only drive the genesis (a stored specimen refuses them) or name the output folder.
+NOT_ON_FILE = {"specimen.packing", "specimen.size_distribution", "specimen.size_std", "specimen.size_min",
+               "specimen.size_max", "specimen.target_porosity", "specimen.seed", "output.directory"}
+
+
+def flat(table, prefix=""):
+    """{dotted.key: value} of a parsed TOML document."""
+    out = {}
+    for k, v in table.items():
+        if isinstance(v, dict):
+            out.update(flat(v, f"{prefix}{k}."))
+        else:
+            out[prefix + k] = v
+    return out
+
+
+def toml_value(v):
+    return ("true" if v else "false") if isinstance(v, bool) else json.dumps(v) if isinstance(v, str) else repr(v)
+
+
 def on_file(specimen):
-    """Overrides that turn ON_FILE into default.toml on the stored `specimen` (the run.h5 of a default.toml run)."""
+    """Overrides that turn ON_FILE into default.toml on the stored `specimen` (the run.h5 of a default.toml run):
+    every key of default.toml whose value ON_FILE does not share, so that the two scenes cannot drift apart."""
     import tomllib
-    num = tomllib.loads(SEED001.read_text())["numerics"]
-    return [f"specimen.file={specimen}", f"numerics.safety_factor={num['safety_factor']!r}",
-            f"numerics.density_scaling={num['density_scaling']!r}", f"numerics.local_damping={num['local_damping']!r}"]
+    want = flat(tomllib.loads(SEED001.read_text()))
+    have = flat(tomllib.loads(ON_FILE.read_text()))
+    return [f"specimen.file={specimen}"] + [f"{k}={toml_value(v)}" for k, v in want.items()
+                                            if k not in NOT_ON_FILE and have.get(k) != v]
 
 
 def run(args, name, overrides, specimen=None):
