@@ -9,7 +9,7 @@
 // --lattice replaces it by the quick stand-in of the first engine version: a perturbed simple cubic lattice
 // of side x side x 2 side spheres (radii uniform in [0.98, 1] x 3.5 mm, centres jittered by 0.2 % of D,
 // bonded with gap < 5 % of D). Engine parameters are those of scenes/default.toml (seed 001: E = 150 GPa,
-// rho = 2630, mu = 0.5, e = 0.015; calibrated bonds E-bar = 13.46 GPa, lambda-bar = 1.706; local damping 0.7,
+// rho = 2630, mu = 0.5, e = 0.015; calibrated bonds E-bar = 13.44 GPa, lambda-bar = 1.449; local damping 0.7,
 // skin 0.05 D, safety factor 0.8, density scaling 16), platens moving at 0.03 m/s. Each variant is timed `repeats` times and the median is reported,
 // after a warm-up of 50 steps.
 
@@ -41,15 +41,23 @@ struct BenchResult {
 };
 
 // The seed-001 specimen of scenes/default.toml (the values of its [specimen] and [bonds] sections).
-Specimen standard_specimen(int threads, double* genesis_s) {
+// scenes/default.toml: specimen.target_porosity.
+constexpr double kStandardTargetPorosity = 0.38;
+
+RandomDensePackingParams standard_genesis(int threads, std::uint64_t seed = 1, double diameter = 7e-3) {
   RandomDensePackingParams g;
-  g.target_porosity = 0.38;
+  g.sizes = SizeDistribution::seed001(diameter);
+  g.target_porosity = kStandardTargetPorosity;
   g.bond_gap_tolerance = 0.025;  // x D: bonds.gap_tolerance = 0.05 of the smaller radius (specimen/from_scene.cpp)
   g.strengths = StrengthModel::seed001();
-  g.seed = 1;
+  g.seed = seed;
   g.engine.integration.threads = threads;
+  return g;
+}
+
+Specimen standard_specimen(int threads, double* genesis_s) {
   RandomDensePackingReport rep;
-  Specimen s = random_dense_packing(g, &rep);
+  Specimen s = random_dense_packing(standard_genesis(threads), &rep);
   *genesis_s = rep.wall_seconds;
   return s;
 }
@@ -92,6 +100,33 @@ BenchResult run_variant(const std::string& name, const Specimen& s, const Simula
   return {name, median, static_cast<double>(s.size()) * static_cast<double>(steps) / median, bonds};
 }
 
+// The seed-001 genesis timed `repeats` times (the specimen is the same each time: only the time varies).
+struct GenesisBench {
+  std::vector<double> seconds;
+  RandomDensePackingReport report;
+  double median() const {
+    std::vector<double> t = seconds;
+    std::sort(t.begin(), t.end());
+    return t[t.size() / 2];
+  }
+};
+
+GenesisBench bench_genesis(int threads, int repeats, std::uint64_t seed = 1, double diameter = 7e-3) {
+  GenesisBench g;
+  for (int r = 0; r < repeats; ++r) {
+    random_dense_packing(standard_genesis(threads, seed, diameter), &g.report);
+    g.seconds.push_back(g.report.wall_seconds);
+  }
+  return g;
+}
+
+std::string genesis_json(const GenesisBench& g) {
+  std::string runs;
+  for (double t : g.seconds) runs += fmt::format("{}{:.4g}", runs.empty() ? "" : ", ", t);
+  return fmt::format(R"({{"median_s": {:.4g}, "runs_s": [{}], "threads": {}, "report": {}}})", g.median(), runs,
+                     g.report.threads, genesis_report_json(g.report));
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
@@ -109,6 +144,16 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--variants", *variants, "also time the pay-for-what-you-use variants");
   auto specimen_file = std::make_shared<std::string>();
   auto lattice = std::make_shared<bool>(false);
+  auto genesis_repeats = std::make_shared<int>(3);
+  auto genesis_only = std::make_shared<bool>(false);
+  cmd->add_option("--genesis-repeats", *genesis_repeats,
+                  "timed seed-001 geneses (the median is reported; 0: none)")->check(CLI::Range(0, 100));
+  cmd->add_flag("--genesis-only", *genesis_only, "time the genesis only (no engine variants)");
+  auto genesis_seed = std::make_shared<std::uint64_t>(1);
+  auto genesis_diameter = std::make_shared<double>(7e-3);
+  cmd->add_option("--genesis-seed", *genesis_seed, "with --genesis-only: the specimen seed (1: the standard)");
+  cmd->add_option("--genesis-diameter", *genesis_diameter, "with --genesis-only: mean diameter D, m (7e-3: the standard)")
+      ->check(CLI::Range(2e-3, 2e-2));
   cmd->add_option("--specimen", *specimen_file,
                   "specimen file: read if it exists, else the standard specimen is generated and written there");
   cmd->add_flag("--lattice", *lattice, "use the perturbed simple cubic stand-in (--side) instead of the standard specimen");
@@ -118,12 +163,17 @@ void add_bench_command(CLI::App& app) {
     p.integration.threads = nt;
     // The engine as scenes/default.toml sets it: calibrated bonds, local damping, skin, safety factor and
     // density scaling (these two set the step, not the cost of a step).
-    p.bond.youngs_modulus = 13.46e9;
-    p.bond.radius_multiplier = 1.706;
+    p.bond.youngs_modulus = 13.44e9;
+    p.bond.radius_multiplier = 1.449;
     p.integration.local_damping = 0.7;
     p.integration.skin = 0.05 * 7e-3;  // numerics.verlet_skin = 0.05 of D
     p.integration.safety = 0.8;
     p.integration.density_scaling = 16.0;
+    if (*genesis_only) {
+      fmt::print("{{\n  \"threads\": {},\n  \"genesis\": {}\n}}\n", nt,
+                 genesis_json(bench_genesis(nt, std::max(1, *genesis_repeats), *genesis_seed, *genesis_diameter)));
+      return;
+    }
     double genesis_s = 0.0;
     std::string source;
     Specimen bonded;
@@ -162,6 +212,8 @@ void add_bench_command(CLI::App& app) {
       others.push_back(run_variant("scalar_pairs", bonded, q, *steps, *repeats));
       others.push_back(run_variant("no_bonds", *lattice ? lattice_specimen(false, *side) : without_bonds(bonded), p, *steps, *repeats));
     }
+    const std::string gjson =
+        *genesis_repeats > 0 ? genesis_json(bench_genesis(nt, *genesis_repeats)) : std::string("null");
     Simulation probe(bonded, p);
     std::string vjson;
     for (const auto& r : others)
@@ -170,10 +222,10 @@ void add_bench_command(CLI::App& app) {
     fmt::print(
         "{{\n  \"specimen\": \"{}\",\n  \"genesis_s\": {:.4g},\n  \"particles\": {},\n  \"bonds\": {},\n  \"bonds_per_particle\": {:.4g},\n"
         "  \"steps\": {},\n  \"repeats\": {},\n  \"threads\": {},\n  \"omp_wait_policy\": \"{}\",\n  \"dt_s\": {:.6g},\n  \"critical_dt_s\": {:.6g},\n"
-        "  \"wall_s\": {:.6g},\n  \"particle_steps_per_s\": {:.6g},\n  \"variants\": {{\n    \"full\": {{\"wall_s\": "
+        "  \"genesis\": {},\n  \"wall_s\": {:.6g},\n  \"particle_steps_per_s\": {:.6g},\n  \"variants\": {{\n    \"full\": {{\"wall_s\": "
         "{:.6g}, \"particle_steps_per_s\": {:.6g}, \"speedup\": 1}}{}\n  }}\n}}\n",
         source, genesis_s, bonded.size(), bonded.bonds.size(), 2.0 * static_cast<double>(bonded.bonds.size()) / static_cast<double>(bonded.size()),
-        *steps, *repeats, nt, std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "default", probe.dt(), probe.critical_dt(), full.wall_s, full.rate, full.wall_s, full.rate, vjson);
+        *steps, *repeats, nt, std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "default", probe.dt(), probe.critical_dt(), gjson, full.wall_s, full.rate, full.wall_s, full.rate, vjson);
   });
 }
 

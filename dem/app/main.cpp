@@ -1,6 +1,7 @@
 // rockdem: the command line. Each subcommand is a thin layer over the dem library.
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <spdlog/cfg/env.h>
 
 #include <exception>
 
@@ -16,6 +17,7 @@ void add_calibrate_command(CLI::App& app);
 }  // namespace rockdem::app
 
 int main(int argc, char** argv) {
+  spdlog::cfg::load_env_levels();  // SPDLOG_LEVEL=debug shows the genesis and loading diagnostics
   CLI::App app{"rockdem: bonded-particle DEM for rock under uniaxial and cyclic compression"};
   app.set_version_flag("--version", fmt::format("rockdem {} ({})", rockdem::kVersion, rockdem::kGitRevision));
   app.require_subcommand(0, 1);

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "io/scene_estimate.h"
+#include "specimen/random_dense_packing.h"
 #include "specimen/specimen_file.h"
 #include "io/schema.h"
 
@@ -521,6 +522,11 @@ void check_scene(const Scene& s, const Reader& r) {
   if (sp.packing == Packing::RandomDense && sp.file.empty()) {
     if (!(sp.size_min < sp.size_max))
       c.fail("specimen.size_max", c.value("specimen.size_max"), fmt::format("a value above specimen.size_min = {}", sp.size_min));
+    else if (!(sp.size_max <= kMaxSizeRatio * sp.size_min))
+      c.fail("specimen.size_max", c.value("specimen.size_max"),
+             fmt::format("at most {:g} x specimen.size_min = {:g} (the random dense genesis is made for size laws up to "
+                         "{:g} : 1; a wider one packs small spheres loose in the voids of large ones)",
+                         kMaxSizeRatio, kMaxSizeRatio * sp.size_min, kMaxSizeRatio));
     if (sp.size_distribution == SizeLaw::TruncatedNormal) {
       const double mass = gsl_cdf_gaussian_P(sp.size_max - 1.0, sp.size_std) - gsl_cdf_gaussian_P(sp.size_min - 1.0, sp.size_std);
       if (!(mass >= kMinWindowMass))

@@ -1,5 +1,7 @@
 #include "io/scene_estimate.h"
 
+#include "specimen/random_dense_packing.h"
+
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -90,7 +92,8 @@ SceneEstimate estimate_scene(const Scene& s) {
     }
   }
   e.steps = std::ceil(e.simulated_time / e.dt);
-  e.genesis_steps = sp.packing == Packing::RandomDense && sp.file.empty() ? kRandomDenseGenesisSteps : 0.0;
+  e.genesis_steps =
+      sp.packing == Packing::RandomDense && sp.file.empty() ? genesis_expected_steps(sp.target_porosity) : 0.0;
   // Per particle: ~40 doubles of state and ~14 neighbour pairs of 16 bytes; per bond: ~24 doubles.
   e.memory_bytes = e.particles * (40 * 8 + 14 * 16) + e.bonds * 24 * 8;
   return e;

@@ -22,7 +22,7 @@ struct SceneEstimate {
   double dt = 0.0;                  // s, fixed_dt or safety_factor * critical_dt
   double simulated_time = 0.0;      // s, up to the strain limit (cyclic: plus unload/reload travel)
   double steps = 0.0;               // simulated_time / dt
-  double genesis_steps = 0.0;       // a random dense genesis: kRandomDenseGenesisSteps; else 0
+  double genesis_steps = 0.0;       // a random dense genesis: genesis_expected_steps (its cost model); else 0
   double memory_bytes = 0.0;        // rough: per-particle and per-bond state plus neighbour lists
 };
 
@@ -33,9 +33,6 @@ SceneEstimate estimate_scene(const Scene& s);
 // its platens, measurement and output, 2026-12-15). A rough figure: the contact count and the machine's own
 // speed (+-20 % from minute to minute there) change it.
 constexpr double kParticleStepsPerSecondOneThread = 6.0e6;
-// Steps of a random dense genesis (growth, stress installation, stabilisation), all particles, no bonds: the
-// seed-001 specimen took 73 050 (docs/performance.md, "Specimen genesis"); seeds vary by a factor of a few.
-constexpr double kRandomDenseGenesisSteps = 75000.0;
 double estimated_run_seconds(const SceneEstimate& e);
 
 // Limits above which `rockdem run` refuses a scene unless --force is given.

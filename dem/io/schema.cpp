@@ -200,8 +200,10 @@ std::vector<KeySpec> build_schema() {
                    [](auto& s) -> auto& { return s.specimen.size_min; }));
   t.push_back(real("specimen.size_max", "-", positive(), 1.2, "largest diameter as a fraction of D (seed 001: 1.2)",
                    [](auto& s) -> auto& { return s.specimen.size_max; }));
-  t.push_back(real("specimen.target_porosity", "-", between(0.0, 1.0, true, true), 0.38,
-                   "porosity random_dense packing aims at (not set for regular packings, which fix their own)",
+  t.push_back(real("specimen.target_porosity", "-", between(0.2, 0.9, true, true), 0.38,
+                   "box porosity of the drawn radii, which sets the particle count of random_dense; the packing "
+                   "jams at its own porosity (seed 001: box 0.40, interior 0.366) and the radii are scaled to it "
+                   "(not set for regular packings, which fix their own)",
                    [](auto& s) -> auto& { return s.specimen.target_porosity; }));
   t.push_back(integer<std::uint64_t>("specimen.seed", between(0, 9.007199254740992e15), 1,
                                      "seed of the GSL generators of packing and strengths",
@@ -566,8 +568,9 @@ std::string schema_markdown() {
       "- Relative `specimen.file` paths resolve against the scene file's folder; `output.directory`\n"
       "  against the working directory.\n"
       "- Provisional values (to be calibrated): `bonds.radius_multiplier`, `bonds.modulus`,\n"
-      "  `bonds.stiffness_ratio`, `numerics.local_damping`, `numerics.safety_factor`,\n"
-      "  `specimen.target_porosity`. Seed 001 gives the size spread as sigma = 0.25 without a unit;\n"
+      "  `bonds.stiffness_ratio`, `numerics.local_damping`, `numerics.safety_factor`.\n"
+      "  `specimen.target_porosity` sets the particle count, not the porosity the packing reaches\n"
+      "  (docs/theory.md, \"Specimen genesis\"). Seed 001 gives the size spread as sigma = 0.25 without a unit;\n"
       "  rockdem reads it as the standard deviation of d/D.\n\n";
   for (const auto& sect : sections_in_order()) {
     out += fmt::format("## [{}]\n\n| key | type | unit | range | default | description |\n| --- | --- | --- | --- | --- | --- |\n", sect);

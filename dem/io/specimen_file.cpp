@@ -36,6 +36,7 @@ void write_specimen_group(Hdf5File& file, const std::string& group, const Specim
   file.set_attribute(group, "seed", static_cast<std::int64_t>(s.provenance.seed));
   file.write_text(group + "/parameters", s.provenance.parameters);
   file.set_attribute(group, "code_version", s.provenance.code_version);
+  if (!s.provenance.genesis.empty()) file.write_text(group + "/genesis", s.provenance.genesis);
 }
 
 Specimen read_specimen_group(const Hdf5File& file, const std::string& group) {
@@ -62,6 +63,7 @@ Specimen read_specimen_group(const Hdf5File& file, const std::string& group) {
   s.provenance.seed = static_cast<std::uint64_t>(file.int_attribute(group, "seed"));
   s.provenance.parameters = file.read_text(group + "/parameters");
   s.provenance.code_version = file.string_attribute(group, "code_version");
+  if (file.exists(group + "/genesis")) s.provenance.genesis = file.read_text(group + "/genesis");
   return s;
 }
 

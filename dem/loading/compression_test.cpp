@@ -638,15 +638,9 @@ void CompressionTest::summarise(RunResult& r) {
   S.set("specimen.porosity", box_porosity(specimen_));
   S.set("specimen.bonds_per_particle", bonds_per_particle(specimen_));
   if (s_.specimen.file.empty() && s_.specimen.packing == Packing::RandomDense) {
-    S.set("specimen.genesis.interior_porosity", genesis_.metrics.interior_porosity);
-    S.set("specimen.genesis.coordination", genesis_.metrics.coordination);
-    S.set("specimen.genesis.locked_in_stress_Pa", genesis_.locked_in_stress);
-    S.set("specimen.genesis.unbalanced_ratio", genesis_.unbalanced_ratio);
-    S.set("specimen.genesis.floaters", genesis_.floaters_found);
-    S.set("specimen.genesis.floaters_removed", genesis_.floaters_removed);
-    S.set("specimen.genesis.radius_scale", genesis_.radius_scale);
-    S.set("specimen.genesis.steps", genesis_.steps);
+    S.set("specimen.genesis", nlohmann::json::parse(genesis_report_json(genesis_)));
     S.set("specimen.genesis.threads", genesis_.threads);
+    S.set("specimen.genesis.wall_s", genesis_.wall_seconds);
   }
   S.set("specimen.packing", specimen_.provenance.packing);
   S.set("specimen.seed", specimen_.provenance.seed);

@@ -48,29 +48,41 @@ StrengthModel strength_model_from_scene(const Scene& s) {
   return m;
 }
 
+RandomDensePackingParams random_dense_params(const Scene& s, int threads) {
+  RandomDensePackingParams p;
+  p.box = Box{Vec3::Zero(), Vec3(s.specimen.length, s.specimen.width, s.specimen.height)};
+  const double D = s.specimen.mean_diameter;
+  if (s.specimen.size_distribution == SizeLaw::Uniform) {
+    p.sizes = SizeDistribution::uniform(D, s.specimen.size_min, s.specimen.size_max);
+  } else {
+    p.sizes = SizeDistribution::seed001(D);
+    p.sizes.lower_factor = s.specimen.size_min;
+    p.sizes.upper_factor = s.specimen.size_max;
+    p.sizes.relative_sd = s.specimen.size_std;
+  }
+  p.target_porosity = s.specimen.target_porosity;
+  // The genesis engine takes the scene's material (density, modulus, Ks/Kn, damping, and the friction its
+  // stabilisation runs at); the contact law of the genesis is the linear one in any case.
+  p.engine.density = s.material.density;
+  p.engine.contact.youngs_modulus = s.material.youngs_modulus;
+  p.engine.contact.stiffness_ratio = s.material.ks_over_kn;
+  p.engine.contact.damping_ratio = s.material.resolved_damping_ratio();
+  p.engine.contact.friction = s.material.friction;
+  p.bond = s.bonds.enabled;
+  // bonds.gap_tolerance is relative to the smaller radius; genesis takes it relative to D (about 2 R).
+  p.bond_gap_tolerance = 0.5 * s.bonds.gap_tolerance;
+  p.strengths = strength_model_from_scene(s);
+  p.seed = s.specimen.seed;
+  p.engine.integration.threads = threads >= 0 ? threads : s.numerics.threads;
+  return p;
+}
+
 Specimen specimen_from_scene(const Scene& s, RandomDensePackingReport* report, int threads) {
   Specimen sp;
   if (!s.specimen.file.empty()) {
     sp = read_specimen(s.specimen.file);
   } else if (s.specimen.packing == Packing::RandomDense) {
-    RandomDensePackingParams p;
-    p.box = Box{Vec3::Zero(), Vec3(s.specimen.length, s.specimen.width, s.specimen.height)};
-    const double D = s.specimen.mean_diameter;
-    if (s.specimen.size_distribution == SizeLaw::Uniform) {
-      p.sizes = SizeDistribution::uniform(D, s.specimen.size_min, s.specimen.size_max);
-    } else {
-      p.sizes = SizeDistribution::seed001(D);
-      p.sizes.lower_factor = s.specimen.size_min;
-      p.sizes.upper_factor = s.specimen.size_max;
-      p.sizes.relative_sd = s.specimen.size_std;
-    }
-    p.target_porosity = s.specimen.target_porosity;
-    p.bond = s.bonds.enabled;
-    // bonds.gap_tolerance is relative to the smaller radius; genesis takes it relative to D (about 2 R).
-    p.bond_gap_tolerance = 0.5 * s.bonds.gap_tolerance;
-    p.strengths = strength_model_from_scene(s);
-    p.seed = s.specimen.seed;
-    p.engine.integration.threads = threads >= 0 ? threads : s.numerics.threads;
+    const RandomDensePackingParams p = random_dense_params(s, threads);
     sp = random_dense_packing(p, report);
     sp.provenance.parameters = s.resolved_toml();
   } else {

@@ -12,6 +12,11 @@ struct Scene;
 StrengthModel strength_model_from_scene(const Scene& scene);
 
 struct RandomDensePackingReport;
+struct RandomDensePackingParams;
+
+// The genesis parameters of a random dense scene (size law, porosity, the material the genesis engine runs
+// with, bond gap tolerance, strengths, seed), on `threads` threads as below.
+RandomDensePackingParams random_dense_params(const Scene& scene, int threads = -1);
 
 // Builds (or reads) the specimen. Bonds are dropped when bonds.enabled is false. For a random dense
 // packing, `report` (if given) receives the genesis report (porosity, coordination, locked-in stress...).

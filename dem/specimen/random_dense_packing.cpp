@@ -6,49 +6,72 @@
 #include "specimen/seeding.h"
 
 #include <fmt/core.h>
+#include <nlohmann/json.hpp>
+#include <gsl/gsl_multimin.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <memory>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <numbers>
 #include <numeric>
 #include <stdexcept>
 
 namespace rockdem {
 
+
+// Unbalanced-force ratio that ends the frictionless compaction (a frictionless packing near jamming
+// relaxes slowly; the stabilisation with friction brings the ratio to unbalanced_tolerance).
+constexpr double kCompactionTolerance = 0.05;
+
 SimulationParams RandomDensePackingParams::default_engine() {
   SimulationParams p;
-  p.contact.friction = 0.1;
+  p.contact.friction = 0.5;  // the stabilisation's; the compaction runs at compaction_friction
   p.integration.rotation = true;
   p.integration.local_damping = 0.7;
   p.integration.adapt_dt = true;
-  // 0.9 of the critical step, which includes the dashpot factor (0.48 at e = 0.015): about the step of the
-  // former undamped 0.5 (validation/stability runs 0.9 x critical stably).
+  // 0.9 of the critical step, which includes the dashpot factor (0.48 at e = 0.015; validation/stability
+  // runs 0.9 x critical stably).
   p.integration.safety = 0.9;
   p.integration.track_energy = false;
   return p;
 }
 
+namespace {
+const char* floater_name(FloaterTreatment f) {
+  switch (f) {
+    case FloaterTreatment::Grow: return "grow";
+    case FloaterTreatment::Remove: return "remove";
+    case FloaterTreatment::Keep: return "keep";
+  }
+  return "?";
+}
+}  // namespace
+
 std::string RandomDensePackingParams::to_toml() const {
   return fmt::format(
              "[specimen]\npacking = \"random_dense\"\nbox_lo = [{:.17g}, {:.17g}, {:.17g}]\n"
              "box_hi = [{:.17g}, {:.17g}, {:.17g}]\ntarget_porosity = {:.17g}\ninitial_radius_factor = {:.17g}\n"
-             "growth_stages = {}\nsteps_per_stage = {}\nunbalanced_tolerance = {:.17g}\nlocked_in_stress = {:.17g}\n"
-             "stress_tolerance = {:.17g}\nfloater_min_contacts = {}\nremove_floaters = {}\n"
+             "growth_stages = {}\nsteps_per_stage = {}\ncompaction_friction = {:.17g}\nunbalanced_tolerance = {:.17g}\n"
+             "locked_in_stress = {:.17g}\nstress_tolerance = {:.17g}\nfloater_min_contacts = {}\nfloaters = \"{}\"\n"
              "bond_gap_tolerance = {:.17g}\nbond = {}\nseed = {}\nmax_steps = {}\n"
              "[specimen.engine]\ndensity = {:.17g}\ncontact_law = \"{}\"\nyoungs_modulus = {:.17g}\n"
-             "stiffness_ratio = {:.17g}\nfriction = {:.17g}\nrestitution = {:.17g}\nlocal_damping = {:.17g}\n"
+             "stiffness_ratio = {:.17g}\nfriction = {:.17g}\ndamping_ratio = {:.17g}\nlocal_damping = {:.17g}\n"
              "safety = {:.17g}\n",
              box.lo.x(), box.lo.y(), box.lo.z(), box.hi.x(), box.hi.y(), box.hi.z(), target_porosity,
-             initial_radius_factor, growth_stages, steps_per_stage, unbalanced_tolerance, locked_in_stress,
-             stress_tolerance, floater_min_contacts, remove_floaters ? "true" : "false",
-             bond_gap_tolerance, bond ? "true" : "false", seed, max_steps, engine.density, engine.contact.law,
+             initial_radius_factor, growth_stages, steps_per_stage, compaction_friction, unbalanced_tolerance,
+             locked_in_stress, stress_tolerance, floater_min_contacts, floater_name(floaters), bond_gap_tolerance,
+             bond ? "true" : "false", seed, max_steps, engine.density, engine.contact.law,
              engine.contact.youngs_modulus, engine.contact.stiffness_ratio, engine.contact.friction,
-             engine.contact.restitution, engine.integration.local_damping, engine.integration.safety) +
+             engine.contact.zeta(), engine.integration.local_damping, engine.integration.safety) +
          sizes.to_toml() + (bond ? strengths.to_toml() : std::string());
+}
+
+std::int64_t genesis_step_bound(const RandomDensePackingParams& p) {
+  return static_cast<std::int64_t>(std::ceil(3.0 * genesis_expected_steps(p)));
 }
 
 namespace {
@@ -67,6 +90,14 @@ void check(const RandomDensePackingParams& p) {
   if (!(p.locked_in_stress > 0.0) || !(p.stress_tolerance > 0.0 && p.stress_tolerance < 1.0))
     fail("locked_in_stress must be > 0 and stress_tolerance in (0, 1)");
   if (!(p.bond_gap_tolerance >= 0.0)) fail("bond_gap_tolerance must be >= 0");
+  if (!(p.compaction_friction >= 0.0)) fail("compaction_friction must be >= 0");
+  if (p.max_steps < 0) fail("max_steps must be >= 0 (0: the automatic bound)");
+  // A size law much wider than seed 001's (0.8 ... 1.2 D) packs differently (small spheres rattle in the
+  // voids of large ones) and is outside what the step bound and the floater treatment were made for.
+  const double ratio = p.sizes.upper_factor / p.sizes.lower_factor;
+  if (!(ratio <= kMaxSizeRatio))
+    fail(fmt::format("the size law spans {:.3g} : 1 (largest / smallest diameter); at most {:g} : 1 is supported", ratio,
+                     kMaxSizeRatio));
 }
 
 // Radii (final size) until the spheres' volume reaches (1 - porosity) V_box: the first n draws of the Sizes
@@ -127,6 +158,46 @@ std::vector<Vec3> place_without_overlap(const std::vector<double>& r, const Box&
   return x;
 }
 
+// The largest sphere centred near `start` that overlaps none of the neighbour spheres and stays inside the
+// box: maximises the clearance f(c) = min(min_k |c - x_k| - r_k, distances of c to the six faces) with GSL's
+// Nelder-Mead simplex (f is not smooth where the nearest neighbour changes; the simplex needs no gradient).
+// Returns (centre, clearance = radius).
+struct Cage {
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  Box box;
+};
+
+double clearance(const Cage& cage, const Vec3& c) {
+  double f = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < cage.x.size(); ++k) f = std::min(f, (c - cage.x[k]).norm() - cage.r[k]);
+  for (int a = 0; a < 3; ++a) f = std::min({f, c[a] - cage.box.lo[a], cage.box.hi[a] - c[a]});
+  return f;
+}
+
+double minus_clearance(const gsl_vector* v, void* params) {
+  const auto* cage = static_cast<const Cage*>(params);
+  return -clearance(*cage, Vec3(gsl_vector_get(v, 0), gsl_vector_get(v, 1), gsl_vector_get(v, 2)));
+}
+
+std::pair<Vec3, double> largest_empty_sphere(const Cage& cage, const Vec3& start, double step) {
+  gsl_multimin_function fn{&minus_clearance, 3, const_cast<Cage*>(&cage)};
+  std::unique_ptr<gsl_vector, decltype(&gsl_vector_free)> x(gsl_vector_alloc(3), gsl_vector_free);
+  std::unique_ptr<gsl_vector, decltype(&gsl_vector_free)> ss(gsl_vector_alloc(3), gsl_vector_free);
+  for (int a = 0; a < 3; ++a) gsl_vector_set(x.get(), static_cast<std::size_t>(a), start[a]);
+  gsl_vector_set_all(ss.get(), step);
+  std::unique_ptr<gsl_multimin_fminimizer, decltype(&gsl_multimin_fminimizer_free)> m(
+      gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, 3), gsl_multimin_fminimizer_free);
+  gsl_multimin_fminimizer_set(m.get(), &fn, x.get(), ss.get());
+  for (int it = 0; it < 500; ++it) {
+    if (gsl_multimin_fminimizer_iterate(m.get()) != 0) break;
+    if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(m.get()), 1e-6 * step) == GSL_SUCCESS) break;
+  }
+  const gsl_vector* best = gsl_multimin_fminimizer_x(m.get());
+  const Vec3 c(gsl_vector_get(best, 0), gsl_vector_get(best, 1), gsl_vector_get(best, 2));
+  return {c, clearance(cage, c)};
+}
+
 class Genesis {
  public:
   Genesis(const RandomDensePackingParams& p, RandomDensePackingReport& rep) : p_(p), rep_(rep) {}
@@ -134,65 +205,46 @@ class Genesis {
   Specimen run() {
     const auto t0 = std::chrono::steady_clock::now();
     check(p_);
+    rep_.step_bound = p_.max_steps > 0 ? p_.max_steps : genesis_step_bound(p_);
+    place();
+    compact();
+    stabilise();
+    Specimen s = sim_->to_specimen();
+    rep_.unbalanced_ratio = sim_->unbalanced_force_ratio();
+    rep_.wall_stress = wall_stress();
+    rep_.locked_in_stress = rep_.wall_stress.mean();
+    rep_.locked_in_anisotropy = (rep_.wall_stress.array() - rep_.locked_in_stress).abs().maxCoeff() / rep_.locked_in_stress;
+    sim_.reset();
+    treat_floaters(s);
+    finish(s);
+    rep_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    s.provenance.genesis = genesis_report_json(rep_);
+    return s;
+  }
+
+ private:
+  // 2. Random sequential addition at the reduced radii, inside six walls.
+  void place() {
     final_r_ = radii_for_porosity(p_);
     rep_.particles_placed = final_r_.size();
     rep_.radius_scale = p_.initial_radius_factor;
     std::vector<double> r0(final_r_.size());
     for (std::size_t i = 0; i < r0.size(); ++i) r0[i] = p_.initial_radius_factor * final_r_[i];
-
     Specimen loose;
     loose.position = place_without_overlap(r0, p_.box, p_.seed);
     loose.radius = r0;
     loose.id.resize(r0.size());
     std::iota(loose.id.begin(), loose.id.end(), 0u);
     loose.box = p_.box;
-    sim_ = std::make_unique<Simulation>(loose, p_.engine);
-    rep_.threads = sim_->threads();
-    add_walls();
-
-    // Growth to the final radii (seed 001 "particle growing").
-    for (int s = 1; s <= p_.growth_stages; ++s) {
-      const double f = p_.initial_radius_factor + (1.0 - p_.initial_radius_factor) * s / p_.growth_stages;
-      for (std::size_t k = 0; k < sim_->size(); ++k) sim_->set_radius(k, f * final_r_[sim_->id(k)]);
-      rep_.radius_scale = f;
-      zero_velocities();
-      advance(p_.steps_per_stage, "growth");
-      // Jammed before the target porosity: the stress installation takes over from here (growing on
-      // would only pile up overlaps). Jammed: as many contacts as a frictional packing needs to be rigid;
-      // the wall stress is no test, since loose particles flying into the walls load them too.
-      if (mean_contacts() >= kJammedContacts) break;
-    }
-    // Still loose at the target porosity (too few contacts, or too little stress for a jammed packing): go
-    // on growing by 0.5 % of the radius per stage until it jams.
-    while (mean_contacts() < kJammedContacts || wall_stress().mean() < 0.5 * p_.locked_in_stress) {
-      for (std::size_t k = 0; k < sim_->size(); ++k) sim_->set_radius(k, sim_->radius(k) * 1.005);
-      rep_.radius_scale *= 1.005;
-      zero_velocities();
-      advance(p_.steps_per_stage, "growth beyond the target porosity");
-    }
-    spdlog::debug("genesis: growth done after {} steps, mean wall stress {:.4g} Pa", rep_.steps, wall_stress().mean());
-    install_stress();
-
-    Specimen s = sim_->to_specimen();
-    rep_.unbalanced_ratio = sim_->unbalanced_force_ratio();
-    // Floaters: fewer than floater_min_contacts touching contacts, walls included (a particle held by a
-    // platen or side wall is loaded in genesis), counted once (removing one does not make its neighbours floaters).
-    std::vector<char> floater(s.size(), 0);
-    for (std::size_t k = 0; k < sim_->size(); ++k)
-      if (sim_->contact_count(k) < p_.floater_min_contacts) floater[k] = 1;
-    rep_.floaters_found = static_cast<std::size_t>(std::count(floater.begin(), floater.end(), 1));
-    if (p_.remove_floaters) {
-      remove_particles(s, floater);
-      rep_.floaters_removed = rep_.floaters_found;
-    }
-    sim_.reset();
-    finish(s);
-    rep_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return s;
+    SimulationParams e = p_.engine;
+    e.contact.friction = p_.compaction_friction;
+    e.integration.rotation = p_.compaction_friction > 0.0;  // no friction, no torque
+    start_engine(loose, e);
   }
 
- private:
-  void add_walls() {
+  void start_engine(const Specimen& s, const SimulationParams& e) {
+    sim_ = std::make_unique<Simulation>(s, e);
+    rep_.threads = sim_->threads();
     const Box& b = p_.box;
     for (int k = 0; k < 3; ++k) {
       Vec3 n = Vec3::Zero();
@@ -202,27 +254,87 @@ class Genesis {
     }
   }
 
+  // 3. Frictionless compaction (seed 001 "particle growing"): radii grown to their final values in stages,
+  // then on (or back) by the stress servo until the mean wall stress first reaches the target. Without
+  // friction the spheres slide past each other until the packing jams at random close packing.
+  void compact() {
+    const std::int64_t s0 = rep_.steps;
+    for (int s = 1; s <= p_.growth_stages; ++s) {
+      const double f = p_.initial_radius_factor + (1.0 - p_.initial_radius_factor) * s / p_.growth_stages;
+      for (std::size_t k = 0; k < sim_->size(); ++k) sim_->set_radius(k, f * final_r_[sim_->id(k)]);
+      rep_.radius_scale = f;
+      zero_velocities();
+      advance(p_.steps_per_stage, "compaction (growth to the drawn radii)");
+      spdlog::debug("genesis: growth stage {} sigma {:.4g} contacts {:.3g} ratio {:.3g}", s, wall_stress().mean(),
+                    2.0 * static_cast<double>(sim_->touching_contacts()) / static_cast<double>(sim_->size()),
+                    sim_->unbalanced_force_ratio());
+    }
+    servo([&](double sigma) {
+      return std::abs(sigma - p_.locked_in_stress) <= p_.stress_tolerance * p_.locked_in_stress &&
+             sim_->unbalanced_force_ratio() < kCompactionTolerance;
+    }, "compaction (frictionless stress installation)");
+    rep_.compaction_steps = rep_.steps - s0;
+  }
+
+  // 4. Stabilisation: the compacted packing under the experiment's friction, with rotation, the servo
+  // holding the locked-in stress until the packing is in equilibrium.
+  void stabilise() {
+    const std::int64_t s0 = rep_.steps;
+    Specimen s = sim_->to_specimen();
+    start_engine(s, p_.engine);
+    servo([&](double sigma) {
+      return std::abs(sigma - p_.locked_in_stress) <= p_.stress_tolerance * p_.locked_in_stress &&
+             sim_->unbalanced_force_ratio() < p_.unbalanced_tolerance;
+    }, "stabilisation");
+    rep_.stabilisation_steps = rep_.steps - s0;
+  }
+
+  // Isotropic stress servo on the radii (Potyondy & Cundall 2004, section 3.1 step 2; docs/theory.md,
+  // eq. G1): every kChunk steps all radii are scaled by 1 + eps (centres kept), eps = kGain (sigma0 - sigma)
+  // / K, K the affine stiffness, |eps| <= kMaxEps (10 x while the packing is loose), until done(sigma).
+  template <class Done>
+  void servo(Done done, const char* stage) {
+    constexpr std::int64_t kChunk = kServoChunk;
+    constexpr double kGain = 0.5;
+    constexpr double kMaxEps = kMaxServoStrain;
+    constexpr int kStiffnessEvery = 10;  // chunks between updates of K (a pair search)
+    constexpr int kZeroVelocityEvery = 20;
+    const double target = p_.locked_in_stress;
+    double k = 0.0;
+    for (std::int64_t chunk = 0;; ++chunk) {
+      const double sigma = wall_stress().mean();
+      if (done(sigma)) break;
+      if (chunk % kStiffnessEvery == 0) k = affine_stiffness();
+      const double cap = sigma < 0.5 * target ? 10.0 * kMaxEps : kMaxEps;
+      const double eps = k > 0.0 ? std::clamp(kGain * (target - sigma) / k, -kMaxEps, cap) : cap;
+      for (std::size_t i = 0; i < sim_->size(); ++i) sim_->set_radius(i, sim_->radius(i) * (1.0 + eps));
+      rep_.radius_scale *= 1.0 + eps;
+      // Rattlers keep their speed between contacts (no damping acts on a free particle); stopping
+      // everything now and then lets the unbalanced-force ratio fall (quasi-static).
+      if (chunk % kZeroVelocityEvery == 0) zero_velocities();
+      advance(kChunk, stage);
+      ++rep_.stress_iterations;
+      if (chunk % 20 == 0)
+        spdlog::debug("genesis: {} chunk {} sigma {:.4g} eps {:.3g} ratio {:.3g} steps {}", stage, chunk, sigma, eps,
+                      sim_->unbalanced_force_ratio(), rep_.steps);
+    }
+  }
+
   void advance(std::int64_t n, const char* stage) {
-    if (rep_.steps + n > p_.max_steps)
-      throw std::runtime_error(fmt::format("random dense packing: {} steps used up during {} (max_steps)",
-                                           p_.max_steps, stage));
+    if (rep_.steps + n > rep_.step_bound)
+      throw std::runtime_error(fmt::format(
+          "random dense packing: the step bound of {} steps (3 x the expected {:.0f}; specimen max_steps) was reached "
+          "during {}: the packing does not settle (a size law or box the genesis was not made for?)",
+          rep_.step_bound, genesis_expected_steps(p_), stage));
     sim_->step(n);
     rep_.steps += n;
   }
 
-  // Touching contacts per particle (a sphere-wall contact counts for the sphere only; approximately
-  // 2 (sphere-sphere + sphere-wall) / N).
-  double mean_contacts() const {
-    return 2.0 * static_cast<double>(sim_->touching_contacts()) / static_cast<double>(sim_->size());
-  }
-  // A frictional sphere packing needs about 4 contacts per particle to be rigid (frictionless: 6, the
-  // isostatic limits); below that the packing is loose and may grow fast.
-  static constexpr double kJammedContacts = 4.0;
-
-  // Quasi-static genesis: after each change of the radii the kinetic energy of the previous stage is
-  // dropped, so that particles move only as the new overlaps push them.
   void zero_velocities() {
-    for (std::size_t k = 0; k < sim_->size(); ++k) sim_->set_velocity(k, Vec3::Zero());
+    for (std::size_t k = 0; k < sim_->size(); ++k) {
+      sim_->set_velocity(k, Vec3::Zero());
+      sim_->set_angular_velocity(k, Vec3::Zero());
+    }
   }
 
   // Compressive mean normal stress on the pairs of walls normal to x, y, z.
@@ -236,11 +348,10 @@ class Genesis {
     return s;
   }
 
-  // d(mean stress) / d(radius strain) if all overlaps grew affinely: scaling radii by (1 + eps) with centres
-  // fixed adds eps L to each overlap (L = R_i + R_j, or R at a wall), so by Love's formula
-  // sigma = (1 / 3V) sum_c F_c L_c the mean stress grows by (eps / 3V) sum_c Kn_c L_c^2, with
-  // Kn = pi D E / 4 (seed 001; D = R_i + R_j, or 2R at a wall). Non-affine relaxation makes the real
-  // response softer, so steps computed from it undershoot and the iteration approaches from one side.
+  // d(mean stress) / d(radius strain) if all overlaps grew affinely (docs/theory.md, eq. G1): scaling radii
+  // by (1 + eps) with centres fixed adds eps L to each overlap (L = R_i + R_j, or R at a wall), so by Love's
+  // formula the mean stress grows by (eps / 3V) sum_c Kn_c L_c^2 with Kn = pi D E / 4. Non-affine relaxation
+  // makes the real response softer, so the iteration approaches from one side.
   double affine_stiffness() const {
     const ParticleStore& ps = sim_->particles();
     const double kn_per_d = kPi * p_.engine.contact.youngs_modulus / 4.0;
@@ -256,41 +367,53 @@ class Genesis {
     return sum / (3.0 * p_.box.size().prod());
   }
 
-  // Isotropic stress installation (Potyondy & Cundall 2004, section 3.1 step 2): all radii scaled by a
-  // common factor (centres kept), driven by a servo on the mean wall stress. Every kChunk steps the radii
-  // are scaled by 1 + eps, eps = kGain (sigma0 - sigma) / K, with K = d sigma / d eps of an affine
-  // scaling (affine_stiffness; the real response is softer, so the loop is overdamped), and
-  // |eps| <= kMaxEps so that a loose packing jams gently. Done when the stress is within the tolerance
-  // and the unbalanced-force ratio below its tolerance at the same time.
-  void install_stress() {
-    constexpr std::int64_t kChunk = 50;
-    constexpr double kGain = 0.5;
-    constexpr double kMaxEps = 2e-4;
-    constexpr int kStiffnessEvery = 10;  // chunks between updates of K (a pair search)
-    constexpr int kZeroVelocityEvery = 20;
-    const double target = p_.locked_in_stress;
-    double k = 0.0;
-    for (std::int64_t chunk = 0;; ++chunk) {
-      const double sigma = wall_stress().mean();
-      const bool stress_ok = std::abs(sigma - target) <= p_.stress_tolerance * target;
-      if (stress_ok && sim_->unbalanced_force_ratio() < p_.unbalanced_tolerance) break;
-      if (chunk % kStiffnessEvery == 0) k = affine_stiffness();
-      // A loose packing grows ten times faster.
-      const double cap = mean_contacts() < kJammedContacts ? 10.0 * kMaxEps : kMaxEps;
-      const double eps = k > 0.0 ? std::clamp(kGain * (target - sigma) / k, -kMaxEps, cap) : cap;
-      for (std::size_t i = 0; i < sim_->size(); ++i) sim_->set_radius(i, sim_->radius(i) * (1.0 + eps));
-      rep_.radius_scale *= 1.0 + eps;
-      // Rattlers and loose particles keep their speed between contacts (no damping acts on a free
-      // particle); stopping everything now and then lets the unbalanced-force ratio fall (quasi-static).
-      if (chunk % kZeroVelocityEvery == 0) zero_velocities();
-      advance(kChunk, "stress installation");
-      ++rep_.stress_iterations;
-      if (chunk % 20 == 0)
-        spdlog::debug("genesis: stress chunk {} sigma {:.4g} k {:.4g} eps {:.4g} ratio {:.3g} steps {}", chunk, sigma, k,
-                      eps, sim_->unbalanced_force_ratio(), rep_.steps);
+  // 5. Floaters: fewer than floater_min_contacts sphere contacts within the bond gap tolerance (the bonds
+  // the particle will have). Grow: each floater becomes the largest sphere its cage holds (no overlap with
+  // any neighbour or wall, so no force is added and the equilibrium is kept), capped at the size law's largest
+  // diameter; it then touches the spheres that bound its cage (generically four). Floaters are treated in
+  // id order, each against the current radii of the others, so the result does not depend on storage order.
+  // Those still floating afterwards are removed.
+  void treat_floaters(Specimen& s) {
+    const double tol = p_.bond_gap_tolerance * p_.sizes.mean_diameter;
+    std::vector<char> floater(s.size(), 0);
+    {
+      const auto count = contact_counts(s.size(), near_pairs(s.position, s.radius, tol));
+      for (std::size_t k = 0; k < s.size(); ++k) floater[k] = count[k] < p_.floater_min_contacts ? 1 : 0;
     }
-    rep_.wall_stress = wall_stress();
-    rep_.locked_in_stress = rep_.wall_stress.mean();
+    rep_.floaters_found = static_cast<std::size_t>(std::count(floater.begin(), floater.end(), 1));
+    if (p_.floaters == FloaterTreatment::Remove) rep_.floaters_removed = remove_floaters(s, p_.floater_min_contacts, tol);
+    if (p_.floaters != FloaterTreatment::Grow || rep_.floaters_found == 0) return;
+    const double rmax = 0.5 * p_.sizes.upper_factor * p_.sizes.mean_diameter * rep_.radius_scale;
+    const double reach = 2.0 * rmax;  // neighbours whose surface is within this of the floater's surface
+    const auto near = near_pairs(s.position, s.radius, reach);
+    std::vector<std::vector<std::size_t>> nb(s.size());
+    for (const NearPair& c : near)
+      if (floater[c.i] || floater[c.j]) {
+        nb[c.i].push_back(c.j);
+        nb[c.j].push_back(c.i);
+      }
+    std::vector<std::size_t> order;
+    for (std::size_t k = 0; k < s.size(); ++k)
+      if (floater[k]) order.push_back(k);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.id[a] < s.id[b]; });
+    for (std::size_t k : order) {
+      Cage cage;
+      cage.box = p_.box;
+      for (std::size_t j : nb[k]) {
+        cage.x.push_back(s.position[j]);
+        cage.r.push_back(s.radius[j]);
+      }
+      const auto [c, r] = largest_empty_sphere(cage, s.position[k], 0.1 * s.radius[k]);
+      if (!(r > s.radius[k])) continue;  // already as large as its cage allows
+      const double grown = std::min(r, rmax);
+      rep_.floater_growth_max = std::max(rep_.floater_growth_max, grown / s.radius[k] - 1.0);
+      s.position[k] = c;
+      s.radius[k] = grown;
+      ++rep_.floaters_grown;
+    }
+    // What growth cannot fix (mostly spheres against a wall, whose cage the wall bounds) is removed, until no
+    // floater is left (a removal can leave a neighbour with too few contacts).
+    rep_.floaters_removed = remove_floaters(s, p_.floater_min_contacts, tol);
   }
 
   // Renumbering in id order, bonds, provenance, metrics.
@@ -309,7 +432,7 @@ class Genesis {
     const double tol = p_.bond_gap_tolerance * p_.sizes.mean_diameter;
     std::iota(s.id.begin(), s.id.end(), 0u);  // ids 0..N-1 after removal, in the original order
     if (p_.bond) bond_near_pairs(s, tol, p_.strengths, p_.seed);
-    s.provenance = {"random_dense", p_.seed, p_.to_toml(), code_version()};
+    s.provenance = {"random_dense", p_.seed, p_.to_toml(), code_version(), ""};
     rep_.metrics = measure_specimen(s, tol, p_.floater_min_contacts);
   }
 
@@ -320,6 +443,45 @@ class Genesis {
 };
 
 }  // namespace
+
+std::string genesis_report_json(const RandomDensePackingReport& r) {
+  const SpecimenMetrics& m = r.metrics;
+  auto vec = [](const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+  nlohmann::json fabric = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) fabric.push_back(nlohmann::json::array({m.fabric(i, 0), m.fabric(i, 1), m.fabric(i, 2)}));
+  nlohmann::json j = {
+      {"particles_placed", r.particles_placed},
+      {"particles", m.particles},
+      {"bonds", m.bonds},
+      {"box_porosity", m.box_porosity},
+      {"interior_porosity", m.interior_porosity},
+      {"interior_margin_m", m.interior_margin},
+      {"coordination", m.coordination},
+      {"interior_coordination", m.interior_coordination},
+      {"mechanical_coordination", m.mechanical_coordination},
+      {"touching_coordination", m.touching_coordination},
+      {"touching_mechanical_coordination", m.touching_mechanical_coordination},
+      {"coordination_histogram", m.coordination_histogram},
+      {"bonds_per_particle", m.bonds_per_particle},
+      {"floaters", m.floaters},
+      {"floaters_found", r.floaters_found},
+      {"floaters_grown", r.floaters_grown},
+      {"floaters_removed", r.floaters_removed},
+      {"floater_growth_max", r.floater_growth_max},
+      {"locked_in_stress_Pa", vec(r.wall_stress)},
+      {"locked_in_stress_mean_Pa", r.locked_in_stress},
+      {"locked_in_anisotropy", r.locked_in_anisotropy},
+      {"fabric", fabric},
+      {"fabric_deviator", m.fabric_deviator},
+      {"unbalanced_ratio", r.unbalanced_ratio},
+      {"radius_scale", r.radius_scale},
+      {"steps", r.steps},
+      {"compaction_steps", r.compaction_steps},
+      {"stabilisation_steps", r.stabilisation_steps},
+      {"step_bound", r.step_bound},
+  };
+  return j.dump();
+}
 
 Specimen random_dense_packing(const RandomDensePackingParams& params, RandomDensePackingReport* report) {
   RandomDensePackingReport local;

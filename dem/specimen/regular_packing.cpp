@@ -105,7 +105,7 @@ Specimen regular_packing(const RegularPackingParams& p) {
   for (std::size_t n = 0; n < s.id.size(); ++n) s.id[n] = static_cast<std::uint32_t>(n);
   s.box = p.box;
   if (p.bond) bond_near_pairs(s, p.relative_gap_tolerance * r, p.strengths, p.seed);
-  s.provenance = {lattice_name(p.lattice), p.seed, params_toml(p), code_version()};
+  s.provenance = {lattice_name(p.lattice), p.seed, params_toml(p), code_version(), ""};
   return s;
 }
 

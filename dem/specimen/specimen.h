@@ -32,6 +32,7 @@ struct Provenance {
   std::uint64_t seed = 0;
   std::string parameters;       // the scene text (TOML) that produced it
   std::string code_version;     // rockdem version and git revision
+  std::string genesis;          // JSON report of a random dense genesis (genesis_report_json), else empty
 };
 
 struct Specimen {

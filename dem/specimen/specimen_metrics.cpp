@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numeric>
 #include <numbers>
 #include <stdexcept>
 #include <unordered_set>
@@ -199,6 +200,36 @@ std::size_t remove_floaters(Specimen& s, unsigned min_contacts, double gap_toler
   }
 }
 
+Eigen::Matrix3d fabric_tensor(const Specimen& s, double gap_tolerance, const Box& region) {
+  Eigen::Matrix3d phi = Eigen::Matrix3d::Zero();
+  std::size_t n = 0;
+  for (const NearPair& c : near_pairs(s.position, s.radius, gap_tolerance)) {
+    if (!inside(s.position[c.i], region) || !inside(s.position[c.j], region)) continue;
+    const Vec3 u = (s.position[c.j] - s.position[c.i]).normalized();
+    phi += u * u.transpose();
+    ++n;
+  }
+  return n == 0 ? phi : Eigen::Matrix3d(phi / static_cast<double>(n));
+}
+
+double fabric_deviator(const Eigen::Matrix3d& phi) {
+  if (phi.trace() == 0.0) return 0.0;
+  const Eigen::Matrix3d dev = phi - phi.trace() / 3.0 * Eigen::Matrix3d::Identity();
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(dev, Eigen::EigenvaluesOnly).eigenvalues().cwiseAbs().maxCoeff();
+}
+
+double mechanical_coordination(const std::vector<unsigned>& count) {
+  double contacts2 = 0.0;  // 2 C
+  std::size_t n0 = 0, n1 = 0;
+  for (unsigned c : count) {
+    contacts2 += c;
+    n0 += c == 0;
+    n1 += c == 1;
+  }
+  const double n = static_cast<double>(count.size() - n0 - n1);
+  return n > 0.0 ? (contacts2 - static_cast<double>(n1)) / n : 0.0;
+}
+
 SpecimenMetrics measure_specimen(const Specimen& s, double gap_tolerance, unsigned min_contacts, double margin) {
   SpecimenMetrics m;
   m.particles = s.size();
@@ -215,6 +246,14 @@ SpecimenMetrics measure_specimen(const Specimen& s, double gap_tolerance, unsign
   m.interior_coordination = mean_count_in(s, count, interior);
   m.bonds_per_particle = bonds_per_particle(s);
   m.floaters = static_cast<std::size_t>(std::count_if(count.begin(), count.end(), [&](unsigned c) { return c < min_contacts; }));
+  m.mechanical_coordination = mechanical_coordination(count);
+  const auto touching = contact_counts(s.size(), near_pairs(s.position, s.radius, 0.0));
+  m.touching_coordination = std::accumulate(touching.begin(), touching.end(), 0.0) / static_cast<double>(s.size());
+  m.touching_mechanical_coordination = mechanical_coordination(touching);
+  m.coordination_histogram.assign(*std::max_element(count.begin(), count.end()) + 1u, 0);
+  for (unsigned c : count) ++m.coordination_histogram[c];
+  m.fabric = fabric_tensor(s, gap_tolerance, interior);
+  m.fabric_deviator = fabric_deviator(m.fabric);
   return m;
 }
 

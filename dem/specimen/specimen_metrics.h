@@ -10,6 +10,8 @@
 //    value wherever it is placed.
 #include "specimen/specimen.h"
 
+#include <Eigen/Dense>
+
 #include <cstddef>
 #include <vector>
 
@@ -42,6 +44,15 @@ void remove_particles(Specimen& s, const std::vector<char>& drop);
 // floater). Ids of the others are kept. Returns the number removed.
 std::size_t remove_floaters(Specimen& s, unsigned min_contacts, double gap_tolerance);
 
+// Contact-normal fabric tensor phi_ij = <n_i n_j> over the pairs with gap <= gap_tolerance whose both
+// centres lie in `region` (docs/theory.md, eq. G3; trace 1, isotropic: I / 3).
+Eigen::Matrix3d fabric_tensor(const Specimen& s, double gap_tolerance, const Box& region);
+// Largest |eigenvalue| of the deviator phi - I / 3 (0: isotropic; uniaxial fabric diag(a, a, 1 - 2a): |1/3 - a| x 2).
+double fabric_deviator(const Eigen::Matrix3d& phi);
+// Mechanical coordination number without rattlers (Thornton 2000): (2 C - N1) / (N - N0 - N1), N0 and N1 the
+// particles with 0 and 1 contacts, C the contacts (docs/theory.md, eq. G4).
+double mechanical_coordination(const std::vector<unsigned>& count);
+
 struct SpecimenMetrics {
   std::size_t particles = 0;
   std::size_t bonds = 0;
@@ -52,6 +63,12 @@ struct SpecimenMetrics {
   double interior_coordination = 0;  // particles whose centres are in the interior box
   double bonds_per_particle = 0;
   std::size_t floaters = 0;  // fewer than min_contacts contacts
+  double mechanical_coordination = 0;   // all particles, rattlers (0 or 1 contact) left out
+  double touching_coordination = 0;     // as coordination, counting only touching pairs (gap <= 0)
+  double touching_mechanical_coordination = 0;
+  std::vector<std::size_t> coordination_histogram;  // [c]: particles with c contacts (last entry: the largest c)
+  Eigen::Matrix3d fabric = Eigen::Matrix3d::Zero();  // of the interior box (both centres inside)
+  double fabric_deviator = 0;           // fabric_deviator(fabric)
 };
 
 // All of the above; margin defaults to one maximum diameter when negative.

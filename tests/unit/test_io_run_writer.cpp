@@ -74,7 +74,7 @@ Specimen specimen(std::size_t n) {
   sp.bonds = {{1, 8, 5.0e7, 1.25e8}, {8, 15, 4.2e7, 1.05e8}, {1, 15, 4.5e7, 1.1e8}};
   sp.box.lo = Vec3(0, 0, 0);
   sp.box.hi = Vec3(0.1, 0.1, 0.2);
-  sp.provenance = {"random_dense", 42, "[specimen]\nlength = 0.1\n", "0.1.0 (test)"};
+  sp.provenance = {"random_dense", 42, "[specimen]\nlength = 0.1\n", "0.1.0 (test)", "{\"steps\": 7}"};
   return sp;
 }
 

@@ -13,6 +13,8 @@
 
 #include "io/scene.h"
 #include "io/scene_estimate.h"
+#include "specimen/from_scene.h"
+#include "specimen/random_dense_packing.h"
 #include "io/schema.h"
 #include "specimen/specimen_file.h"
 #include "io/specimen_file.h"
@@ -231,9 +233,13 @@ TEST(IoEstimate, SimpleCubicCountAndCriticalStepMatchClosedForms) {
 
 TEST(IoEstimate, RandomDenseGenesisIsCountedInTheRunTime) {
   // The default scene: a random dense genesis of about 6600 spheres before the loading; the estimate adds
-  // kRandomDenseGenesisSteps to the experiment's steps (73 050 measured for this specimen).
-  const SceneEstimate e = estimate_scene(load_scene(scene_path("default.toml")));
-  EXPECT_EQ(e.genesis_steps, kRandomDenseGenesisSteps);
+  // the genesis cost model's steps (genesis_expected_steps; 8 300 measured for this specimen) to the
+  // experiment's, and the model is within a factor 1.5 of the measured count.
+  const Scene scene = load_scene(scene_path("default.toml"));
+  const SceneEstimate e = estimate_scene(scene);
+  EXPECT_EQ(e.genesis_steps, genesis_expected_steps(random_dense_params(scene)));
+  EXPECT_GT(e.genesis_steps, 8300.0 / 1.5);
+  EXPECT_LT(e.genesis_steps, 8300.0 * 1.5);
   EXPECT_DOUBLE_EQ(estimated_run_seconds(e), e.particles * (e.genesis_steps + e.steps) / kParticleStepsPerSecondOneThread);
   EXPECT_NE(format_estimate(e).find("genesis steps"), std::string::npos);
 }

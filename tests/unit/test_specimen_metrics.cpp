@@ -98,3 +98,43 @@ TEST(SpecimenMetrics, MeasureSummarisesALattice) {
 
 }  // namespace
 }  // namespace rockdem
+
+namespace rockdem {
+namespace {
+
+// Fabric phi = <n n>: a simple cubic lattice's contacts are the three axes in equal numbers, phi = I / 3 exactly
+// in the bulk; a single column along z is the extreme fabric diag(0, 0, 1), deviator 2/3.
+TEST(SpecimenMetrics, FabricOfALatticeAndOfAColumn) {
+  RegularPackingParams p;
+  p.lattice = Lattice::SimpleCubic;
+  p.radius = 0.5;
+  p.box = {Vec3::Zero(), Vec3(6, 6, 6)};
+  p.bond = false;
+  const Specimen s = regular_packing(p);
+  const Eigen::Matrix3d phi = fabric_tensor(s, 1e-9, s.box);
+  EXPECT_NEAR((phi - Eigen::Matrix3d::Identity() / 3.0).cwiseAbs().maxCoeff(), 0.0, 1e-12) << phi;
+  EXPECT_NEAR(fabric_deviator(phi), 0.0, 1e-12);
+  Specimen column;
+  for (int k = 0; k < 5; ++k) {
+    column.id.push_back(static_cast<std::uint32_t>(k));
+    column.position.push_back(Vec3(0.5, 0.5, 0.5 + k));
+    column.radius.push_back(0.5);
+  }
+  column.box = {Vec3::Zero(), Vec3(1, 1, 5)};
+  const Eigen::Matrix3d z = fabric_tensor(column, 1e-9, column.box);
+  EXPECT_NEAR(z(2, 2), 1.0, 1e-12);
+  EXPECT_NEAR(fabric_deviator(z), 2.0 / 3.0, 1e-12);
+  // Only pairs with both centres in the region count: none here.
+  EXPECT_EQ(fabric_tensor(column, 1e-9, Box{Vec3(0, 0, 10), Vec3(1, 1, 11)}).norm(), 0.0);
+}
+
+// Thornton's mechanical coordination (2C - N1) / (N - N0 - N1): particles with 0 or 1 contacts carry no load.
+TEST(SpecimenMetrics, MechanicalCoordinationLeavesRattlersOut) {
+  // Counts {0, 1, 3, 4}: 2C = 8, N0 = N1 = 1, so (8 - 1) / 2 = 3.5 (the plain mean is 2).
+  EXPECT_DOUBLE_EQ(mechanical_coordination({0, 1, 3, 4}), 3.5);
+  EXPECT_DOUBLE_EQ(mechanical_coordination({6, 6, 6}), 6.0);
+  EXPECT_DOUBLE_EQ(mechanical_coordination({0, 0}), 0.0);
+}
+
+}  // namespace
+}  // namespace rockdem

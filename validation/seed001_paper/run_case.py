@@ -3,10 +3,11 @@
 
 The bond modulus and bond radius multiplier (not given by the paper) are calibrated on E and UCS only with
 `rockdem calibrate` (GSL Nelder-Mead); every other quantity is a prediction, reported with its distance from the
-paper (pass = null: reported, not judged). Quick mode: the reduced specimen the calibration used (50 x 50 x 100 mm,
-D = 7 mm, platen 0.3 m/s), on which E and UCS are judged against the calibration tolerance (3 %). Full mode: the
-calibration is rerun from a neutral start (up to 30 runs of the reduced specimen), then the paper's specimen
-(100 x 100 x 200 mm, 0.03 m/s) is run with the result; E and UCS of that run are predictions of the transfer.
+paper (pass = null: reported, not judged). Quick mode: the paper's specimen (100 x 100 x 200 mm, 0.03 m/s), on which
+the committed calibration was made: E and UCS are judged against the calibration tolerance (3 %). Full mode: the
+reduced-specimen protocol (50 x 50 x 100 mm, 0.3 m/s) is rerun from a neutral start (up to 30 runs), then the
+paper's specimen is run with its result; E and UCS of that run are predictions of the transfer from the reduced
+specimen.
 """
 import json, math, os, subprocess, sys, time
 
@@ -48,9 +49,9 @@ def main():
     with open(os.path.join(HERE, "calibration_record.json")) as f:
         cal = json.load(f)
     if a.mode == "quick":
-        rc, err, s, t = rockdem_run(a.build, SCENE, os.path.join(a.out, "reduced"), REDUCED + quiet)
-        run_dir, judged_cal = os.path.join(a.out, "reduced"), True
-        notes.append("quick: the reduced specimen of the committed calibration (50 x 50 x 100 mm, D = 7 mm, 0.3 m/s), "
+        rc, err, s, t = rockdem_run(a.build, SCENE, os.path.join(a.out, "paper_specimen"), quiet)
+        run_dir, judged_cal = os.path.join(a.out, "paper_specimen"), True
+        notes.append("quick: the paper's 100 x 100 x 200 mm specimen on which the committed calibration was made, "
                      f"calibrated values {cal['best']['overrides']} from calibration_record.json")
     else:
         # 1. the reduced specimen (genesis once), 2. calibration on it from a neutral start, 3. the paper's specimen.

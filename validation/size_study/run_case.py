@@ -106,6 +106,7 @@ def main():
         time.sleep(2.0)
     quantities, rows, allv = [], [], {"E": [], "UCS": [], "nu": []}
     gathered = 0
+    genesis_s = run_s = 0.0  # core-seconds of the genesis and of the whole runs (one thread each)
     for d in m["diameters"]:
         vals = {"E": [], "UCS": [], "nu": []}
         twall = 0.0
@@ -117,12 +118,15 @@ def main():
                 with open(base + ".status.json") as f:
                     st = json.load(f)
                 with open(os.path.join(base, "summary.json")) as f:
-                    r = json.load(f)["results"]
+                    summary = json.load(f)
+                r = summary["results"]
             except (OSError, ValueError):
                 quantities.append(q(f"D = {d * 1e3:.1f} mm seed {s}: run finished", "-", 0, "ensemble", None, None, 0, False, 0.0))
                 continue
             twall += st["wall_s"]
             gathered += st["rc"] == 0
+            genesis_s += summary["performance"]["genesis_s"]
+            run_s += st["wall_s"]
             vals["E"].append(r["youngs_modulus_Pa"]); vals["UCS"].append(r["ucs_Pa"]); vals["nu"].append(r["poisson_ratio"])
             if st["rc"] != 0:
                 quantities.append(q(f"D = {d * 1e3:.1f} mm seed {s}: exit status", "-", 0, "ensemble", st["rc"], st["rc"], 0, False, st["wall_s"], "absolute"))
@@ -143,12 +147,18 @@ def main():
     # The ensemble itself (judged in both modes): every run finished with exit 0 and was gathered by rank 0.
     quantities.insert(0, quantity("runs finished (exit 0) and gathered by rank 0", "runs", len(runs), f"ensemble of {len(runs)} runs on {size} rank(s)",
                                   gathered, 0, time.time() - t_case, error_kind="absolute"))
+    # Where the core time goes: the genesis share of the runs' wall time (each run on one thread). Reported.
+    share = genesis_s / run_s if run_s > 0 else None
+    quantities.append(q("genesis share of the runs' core time", "-", None, "cost (reported)", share, None, None, None,
+                        time.time() - t_case, "absolute"))
     figures = plot(a.out, rows)
     return write_result(a.out, "size_study", "Particle-size study of seed 001 (MPI-capable ensemble)", a.mode, t_case, figures,
                         quantities,
                         f"{len(runs)} runs on {size} rank(s); " + ("quick: 2 sizes x 1 seed on a 50 x 50 x 100 mm prism, "
                         "reported only (pass = null), D / width far above the paper's 9 %" if a.mode == "quick" else
-                        "full: 7 sizes x 5 seeds on the 100 x 100 x 200 mm prism") + "; per-size values are reported, not judged.")
+                        "full: 7 sizes x 5 seeds on the 100 x 100 x 200 mm prism") + "; per-size values are reported, not judged; "
+                        f"genesis {genesis_s:.0f} of {run_s:.0f} core-seconds"
+                        + (f" ({100 * share:.1f} %)." if share is not None else "."))
 
 
 def plot(out, rows):
