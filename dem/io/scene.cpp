@@ -455,6 +455,9 @@ double truncated_mass(const StrengthDistributionParams& d) {
 // Windows that keep less than this fraction of the parent distribution are treated as empty: sampling
 // would be dominated by round-off in the inverse CDF.
 constexpr double kMinWindowMass = 1e-9;
+// Relative difference allowed between the scene's prism and the box of its specimen file (round-off of a
+// dimension written in decimal).
+constexpr double kPrismTolerance = 1e-9;
 
 void check_distribution(const Checker& c, const std::string& prefix, const StrengthDistributionParams& d) {
   if (!(d.window_min < d.window_max))
@@ -482,7 +485,12 @@ void check_output_directory(const Checker& c, const std::string& dir) {
     c.fail("output.directory", given, "a writable directory", fmt::format("'{}' is not writable", probe.string()));
 }
 
-void check_specimen_file(const Checker& c, const std::string& file) {
+// The specimen file must be readable and consistent (read_specimen: finite values, spheres inside a box
+// with volume, bonds with strengths > 0), and its box must be the scene's prism: the run takes the
+// file's box (areas, measurement particles) while the scene checks and the estimate take the scene's
+// dimensions, so two different prisms would be silently mixed.
+void check_specimen_file(const Checker& c, const SpecimenParams& sp) {
+  const std::string& file = sp.file;
   const std::string given = fmt::format("{} (looked for at {})", c.value("specimen.file"), file);
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) c.fail("specimen.file", given, "an existing specimen file (HDF5)", "no such file");
@@ -492,10 +500,31 @@ void check_specimen_file(const Checker& c, const std::string& file) {
   static const char kHdf5Signature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
   if (!in || !std::equal(sig, sig + 8, kHdf5Signature))
     c.fail("specimen.file", given, "an HDF5 specimen file", "the file does not start with the HDF5 signature");
+  Box box;
   try {
-    (void)read_specimen(file);
+    box = read_specimen(file).box;
   } catch (const SpecimenFileError& e) {
-    c.fail("specimen.file", given, "a specimen file with /specimen/{id, position, radius, bonds, bond_strength}", e.what());
+    c.fail("specimen.file", given,
+           "a specimen file with /specimen/{id, position, radius, bonds, bond_strength}: finite positions and radii, "
+           "spheres inside a box with volume, bond strengths > 0",
+           e.what());
+  }
+  const Vec3 size = box.size();
+  const struct {
+    const char* key;
+    double scene;
+    int axis;
+  } sides[3] = {{"specimen.length", sp.length, 0}, {"specimen.width", sp.width, 1}, {"specimen.height", sp.height, 2}};
+  static const char* const kAxis[3] = {"x", "y", "z"};
+  for (const auto& side : sides) {
+    const double f = size[side.axis];
+    if (std::abs(side.scene - f) > kPrismTolerance * std::max(std::abs(side.scene), std::abs(f)))
+      c.fail(side.key, c.value(side.key),
+             fmt::format("{} m, the side along {} of the box of specimen.file '{}' (box_lo_{} = {}, "
+                         "box_hi_{} = {})",
+                         f, kAxis[side.axis], file, kAxis[side.axis], box.lo[side.axis], kAxis[side.axis],
+                         box.hi[side.axis]),
+             "a specimen file brings its own prism: give the scene its dimensions");
   }
 }
 
@@ -534,7 +563,7 @@ void check_scene(const Scene& s, const Reader& r) {
                "a size window with probability mass");
     }
   }
-  if (!sp.file.empty()) check_specimen_file(c, sp.file);
+  if (!sp.file.empty()) check_specimen_file(c, sp);
 
   const auto& m = s.measurement;
   if (!(sp.length - m.area_beta * sp.mean_diameter > 0.0 && sp.width - m.area_beta * sp.mean_diameter > 0.0))

@@ -135,7 +135,9 @@ TEST(IoRunWriter, SeriesEventsSnapshotsRoundTrip) {
 TEST(IoRunWriter, SpecimenRoundTripsBitForBit) {
   TempDir dir("specimen_file");
   const std::string path = (dir.path / "specimen.h5").string();
-  const Specimen a = specimen(4);
+  Specimen a = specimen(4);
+  // read_specimen refuses spheres outside the box: this one encloses the helper's particles.
+  a.box = {Vec3(-0.01, -0.21, 0.29), Vec3(0.31, -0.19, 0.31)};
   write_specimen(path, a);
   const Specimen b = read_specimen(path);
   EXPECT_EQ(b.id, a.id);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -251,12 +252,131 @@ TEST(IoScene, SpecimenFileIsReadInsteadOfGenesis) {
   sp.position = {Vec3(0.01, 0.01, 0.01), Vec3(0.017, 0.01, 0.01)};
   sp.radius = {0.0035, 0.0035};
   sp.bonds = {{0, 1, 5e7, 1.25e8}};
+  sp.box = {Vec3::Zero(), Vec3(0.05, 0.05, 0.1)};  // kMinimal's prism
   write_specimen(file.string(), sp);
   const Scene s = parse_scene(std::string(kMinimal), "m.toml", {"specimen.file=" + file.string()});
   EXPECT_EQ(s.specimen.file, file.string());
   // Genesis keys have no effect with a specimen file: giving one is a contradiction.
   EXPECT_THROW(parse_scene(kMinimal, "m.toml", {"specimen.file=" + file.string(), "specimen.packing=fcc"}), SceneError);
   EXPECT_EQ(s.resolved_toml().find("packing"), std::string::npos);
+  fs::remove(file);
+}
+
+namespace {
+
+// Two bonded spheres in kMinimal's prism (50 x 50 x 100 mm), a valid specimen file to spoil.
+Specimen two_spheres() {
+  Specimen sp;
+  sp.id = {0, 1};
+  sp.position = {Vec3(0.01, 0.01, 0.01), Vec3(0.017, 0.01, 0.01)};
+  sp.radius = {0.0035, 0.0035};
+  sp.bonds = {{0, 1, 5e7, 1.25e8}};
+  sp.box = {Vec3::Zero(), Vec3(0.05, 0.05, 0.1)};
+  return sp;
+}
+
+// kMinimal with `file = "<path>"` as its line 6 in [specimen]; parses it and returns the SceneError.
+SceneError scene_error_with_file(const Specimen& sp, const std::string& name, const std::string& text = kMinimal) {
+  const fs::path file = fs::temp_directory_path() / ("rockdem_scene_" + name + "_" + std::to_string(::getpid()) + ".h5");
+  write_specimen(file.string(), sp);
+  std::string scene = text;
+  scene.insert(scene.find("[material]"), "file = \"" + file.string() + "\"\n");
+  try {
+    parse_scene(scene, "m.toml");
+  } catch (const SceneError& e) {
+    fs::remove(file);
+    return e;
+  }
+  fs::remove(file);
+  ADD_FAILURE() << "the specimen file " << name << " was accepted";
+  return SceneError("m.toml", 0, 0, "", "", "");
+}
+
+// What a bad specimen file must give: one SceneError on specimen.file at its line (6), naming the file, with
+// the particle or bond and its value in the message.
+void expect_specimen_file_error(const Specimen& sp, const std::string& name, const std::string& what) {
+  const SceneError e = scene_error_with_file(sp, name);
+  EXPECT_EQ(e.key(), "specimen.file") << e.format();
+  EXPECT_EQ(e.file(), "m.toml") << e.format();
+  EXPECT_EQ(e.line(), 6) << e.format();
+  EXPECT_NE(e.given().find("rockdem_scene_" + name), std::string::npos) << e.format();
+  EXPECT_NE(e.expected().find("bond strengths > 0"), std::string::npos) << e.format();
+  EXPECT_NE(e.hint().find(what), std::string::npos) << e.format();
+  EXPECT_EQ(e.format().find('\n'), std::string::npos) << e.format();
+}
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+}  // namespace
+
+TEST(IoScene, SpecimenFileWithNonFiniteValuesIsASceneError) {
+  Specimen sp = two_spheres();
+  sp.position[1].z() = kNaN;
+  expect_specimen_file_error(sp, "nan_position", "particle 1 has position (0.017, 0.01, nan), which is not finite");
+  sp = two_spheres();
+  sp.radius[0] = std::numeric_limits<double>::infinity();
+  expect_specimen_file_error(sp, "inf_radius", "particle 0 has radius inf");
+  sp = two_spheres();
+  sp.box.hi.x() = kNaN;
+  expect_specimen_file_error(sp, "nan_box", "box bound box_hi_x = nan is not finite");
+}
+
+TEST(IoScene, SpecimenFileWithABoxWithoutVolumeIsASceneError) {
+  Specimen sp = two_spheres();
+  sp.box.lo.y() = sp.box.hi.y();
+  expect_specimen_file_error(sp, "flat_box", "the box has no volume: box_hi_y = 0.05 is not above box_lo_y = 0.05");
+}
+
+TEST(IoScene, SpecimenFileWithASphereOutsideItsBoxIsASceneError) {
+  Specimen sp = two_spheres();
+  sp.position[0].z() = 5.01;  // 5 m above the box
+  expect_specimen_file_error(sp, "outside_box", "particle 0 at (0.01, 0.01, 5.01) with radius 0.0035 lies 4.9135 m outside the box along z");
+}
+
+TEST(IoScene, SpecimenFileWithABondStrengthNotAboveZeroIsASceneError) {
+  // Was accepted by rockdem check, then rockdem run exited 2 without naming a key.
+  Specimen sp = two_spheres();
+  sp.bonds[0].tensile_strength = -5e7;
+  expect_specimen_file_error(sp, "negative_tensile", "bond (0, 1), row 0 of /specimen/bond_strength, has tensile strength -5e+07 Pa");
+  sp = two_spheres();
+  sp.bonds[0].shear_strength = kNaN;
+  expect_specimen_file_error(sp, "nan_shear", "has shear strength nan Pa");
+}
+
+TEST(IoScene, SpecimenFileBoxMustBeTheScenePrism) {
+  // The run takes the file's box; the scene's dimensions drive the checks and the estimate. A file whose
+  // box differs is refused on the first differing key, naming both values.
+  Specimen sp = two_spheres();
+  sp.box.hi.z() = 0.2;
+  SceneError e = scene_error_with_file(sp, "tall_box");
+  EXPECT_EQ(e.key(), "specimen.height") << e.format();
+  EXPECT_EQ(e.line(), 4) << e.format();
+  EXPECT_EQ(e.given(), "0.1 m") << e.format();
+  EXPECT_NE(e.expected().find("0.2 m, the side along z of the box of specimen.file"), std::string::npos) << e.format();
+  EXPECT_NE(e.expected().find("box_hi_z = 0.2"), std::string::npos) << e.format();
+  // Length and height both differ: the length is named.
+  sp.box.hi.x() = 0.06;
+  e = scene_error_with_file(sp, "long_tall_box");
+  EXPECT_EQ(e.key(), "specimen.length") << e.format();
+  EXPECT_NE(e.expected().find("0.06 m, the side along x"), std::string::npos) << e.format();
+
+  // The same prism elsewhere in space, or equal up to round-off (1e-12 relative), is accepted.
+  const fs::path file = fs::temp_directory_path() / ("rockdem_scene_same_prism_" + std::to_string(::getpid()) + ".h5");
+  sp = two_spheres();
+  for (Vec3* x : {&sp.box.lo, &sp.box.hi}) *x += Vec3(0.25, -0.5, 0.125);
+  for (Vec3& x : sp.position) x += Vec3(0.25, -0.5, 0.125);
+  sp.box.hi.y() += 1e-12 * 0.05;
+  write_specimen(file.string(), sp);
+  EXPECT_NO_THROW(parse_scene(std::string(kMinimal), "m.toml", {"specimen.file=" + file.string()}));
+  // Given by --set, the differing key is named where it was set.
+  try {
+    parse_scene(std::string(kMinimal), "m.toml", {"specimen.file=" + file.string(), "specimen.width=0.04"});
+    ADD_FAILURE() << "a width other than the file's was accepted";
+  } catch (const SceneError& err) {
+    EXPECT_EQ(err.key(), "specimen.width") << err.format();
+    EXPECT_EQ(err.file(), "--set specimen.width=0.04") << err.format();
+    EXPECT_EQ(err.given(), "0.04 m") << err.format();
+  }
   fs::remove(file);
 }
 

@@ -1,4 +1,7 @@
-// Specimen files: a bit-for-bit round trip, same seed same specimen, and clear errors naming the file.
+// Specimen files: a bit-for-bit round trip, same seed same specimen, and clear errors naming the file --
+// including a file whose content would blow up or mislead a run (non-finite values, a box with no volume,
+// spheres outside the box, bond strengths not > 0), while real genesis specimens are accepted.
+#include "specimen/random_dense_packing.h"
 #include "specimen/regular_packing.h"
 #include "specimen/specimen_file.h"
 
@@ -7,7 +10,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -128,6 +133,132 @@ TEST(SpecimenFile, OtherHdf5AndInconsistentContentAreNamed) {
   expect_error_naming(bad, "/specimen/position");
   std::filesystem::remove(other);
   std::filesystem::remove(bad);
+}
+
+// Writes `s` and expects read_specimen to refuse it with a message naming the file and `also` (the particle
+// or bond and its value).
+void expect_refused(const std::string& name, const Specimen& s, const std::string& also) {
+  const std::string path = temp_path(name);
+  write_specimen(path, s);
+  expect_error_naming(path, also);
+  std::filesystem::remove(path);
+}
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Two bonded spheres of radius 3.5 mm at mid-height of a 50 x 50 x 100 mm box (the bad-scene prism).
+Specimen two_spheres() {
+  Specimen s;
+  s.id = {3, 4};
+  s.position = {Vec3(0.02, 0.025, 0.05), Vec3(0.027, 0.025, 0.05)};
+  s.radius = {0.0035, 0.0035};
+  s.bonds = {{3, 4, 5e7, 1.25e8}};
+  s.box = {Vec3::Zero(), Vec3(0.05, 0.05, 0.1)};
+  return s;
+}
+
+TEST(SpecimenFile, TwoSpheresInTheirBoxAreAccepted) {
+  const std::string path = temp_path("two_spheres.h5");
+  write_specimen(path, two_spheres());
+  EXPECT_EQ(read_specimen(path).size(), 2u);
+  std::filesystem::remove(path);
+}
+
+TEST(SpecimenFile, NonFinitePositionIsRefused) {
+  Specimen s = two_spheres();
+  s.position[1].y() = kNaN;
+  expect_refused("nan_position.h5", s, "particle 4 has position (0.027, nan, 0.05), which is not finite");
+  s.position[1] = Vec3(kInf, 0.025, 0.05);
+  expect_refused("inf_position.h5", s, "particle 4 has position (inf, 0.025, 0.05)");
+}
+
+TEST(SpecimenFile, NonFiniteOrNonPositiveRadiusIsRefused) {
+  Specimen s = two_spheres();
+  s.radius[0] = kNaN;
+  expect_refused("nan_radius.h5", s, "particle 3 has radius nan (a finite radius > 0 expected)");
+  s.radius[0] = kInf;
+  expect_refused("inf_radius.h5", s, "particle 3 has radius inf");
+  s.radius[0] = -0.0035;
+  expect_refused("negative_radius.h5", s, "particle 3 has radius -0.0035");
+}
+
+TEST(SpecimenFile, NonFiniteBoxIsRefused) {
+  Specimen s = two_spheres();
+  s.box.hi.z() = kNaN;
+  expect_refused("nan_box.h5", s, "box bound box_hi_z = nan is not finite");
+  s = two_spheres();
+  s.box.lo.x() = -kInf;
+  expect_refused("inf_box.h5", s, "box bound box_lo_x = -inf is not finite");
+}
+
+TEST(SpecimenFile, BoxWithoutVolumeIsRefused) {
+  Specimen s = two_spheres();
+  s.box.hi.y() = 0.0;  // hi == lo
+  expect_refused("flat_box.h5", s, "the box has no volume: box_hi_y = 0 is not above box_lo_y = 0");
+  s = two_spheres();
+  s.box.lo.z() = 0.2;  // hi < lo
+  expect_refused("inverted_box.h5", s, "box_hi_z = 0.1 is not above box_lo_z = 0.2");
+}
+
+TEST(SpecimenFile, SphereOutsideTheBoxIsRefused) {
+  Specimen s = two_spheres();
+  s.position[0].z() = 5.05;  // 5 m above the box
+  expect_refused("far_outside.h5", s, "particle 3 at (0.02, 0.025, 5.05) with radius 0.0035 lies 4.9535 m outside the box along z");
+  // Beyond the face x = 0 by 5 % of its radius: beyond the tolerance (1e-2 R).
+  s = two_spheres();
+  s.position[0].x() = 0.0035 * (1.0 - 0.05);
+  expect_refused("just_outside.h5", s, "particle 3 at (0.003325, 0.025, 0.05) with radius 0.0035 lies 0.000175 m outside the box along x ([0, 0.05]; tolerance 0.01 x its radius)");
+  // Pressed into the walls by 2e-3 R, the most the genesis's own test allows (seed-001 specimens: up to
+  // 2.7e-4 R): accepted.
+  s = two_spheres();
+  s.position[0].x() = 0.0035 * (1.0 - 2e-3);
+  s.position[1].z() = 0.1 - 0.0035 * (1.0 - 2e-3);
+  const std::string path = temp_path("touching.h5");
+  write_specimen(path, s);
+  EXPECT_NO_THROW(read_specimen(path));
+  std::filesystem::remove(path);
+}
+
+TEST(SpecimenFile, BondStrengthNotFiniteOrNotPositiveIsRefused) {
+  Specimen s = two_spheres();
+  s.bonds[0].tensile_strength = -5e7;
+  expect_refused("negative_tensile.h5", s,
+                 "bond (3, 4), row 0 of /specimen/bond_strength, has tensile strength -5e+07 Pa (a finite strength > 0 expected)");
+  s = two_spheres();
+  s.bonds[0].shear_strength = 0.0;
+  expect_refused("zero_shear.h5", s, "bond (3, 4), row 0 of /specimen/bond_strength, has shear strength 0 Pa");
+  s = two_spheres();
+  s.bonds[0].tensile_strength = kNaN;
+  expect_refused("nan_tensile.h5", s, "has tensile strength nan Pa");
+  s = two_spheres();
+  s.bonds[0].shear_strength = kInf;
+  expect_refused("inf_shear.h5", s, "has shear strength inf Pa");
+}
+
+// The checks must not refuse what the genesis makes: a regular packing of a small box and a small random
+// dense one (its outermost spheres pressed into the walls by the locked-in stress).
+TEST(SpecimenFile, GenesisSpecimensAreAccepted) {
+  for (const Lattice l : {Lattice::SimpleCubic, Lattice::FaceCentredCubic, Lattice::HexagonalClosePacked}) {
+    const Specimen s = small_specimen(5, l);
+    const std::string path = temp_path("regular_" + lattice_name(l) + ".h5");
+    write_specimen(path, s);
+    EXPECT_NO_THROW(expect_identical(s, read_specimen(path))) << lattice_name(l);
+    std::filesystem::remove(path);
+  }
+  RandomDensePackingParams p;
+  p.box = {Vec3::Zero(), Vec3(0.03, 0.03, 0.06)};
+  p.target_porosity = 0.38;
+  p.bond_gap_tolerance = 0.025;  // the default scene's
+  p.seed = 2;
+  p.engine.integration.threads = 1;
+  const Specimen s = random_dense_packing(p);
+  ASSERT_GT(s.size(), 50u);
+  ASSERT_FALSE(s.bonds.empty());
+  const std::string path = temp_path("random_dense.h5");
+  write_specimen(path, s);
+  EXPECT_NO_THROW(expect_identical(s, read_specimen(path)));
+  std::filesystem::remove(path);
 }
 
 }  // namespace
