@@ -158,10 +158,7 @@ std::vector<Vec3> place_without_overlap(const std::vector<double>& r, const Box&
   return x;
 }
 
-// The largest sphere centred near `start` that overlaps none of the neighbour spheres and stays inside the
-// box: maximises the clearance f(c) = min(min_k |c - x_k| - r_k, distances of c to the six faces) with GSL's
-// Nelder-Mead simplex (f is not smooth where the nearest neighbour changes; the simplex needs no gradient).
-// Returns (centre, clearance = radius).
+// The neighbours of a floater and the box it must stay in.
 struct Cage {
   std::vector<Vec3> x;
   std::vector<double> r;
@@ -180,6 +177,10 @@ double minus_clearance(const gsl_vector* v, void* params) {
   return -clearance(*cage, Vec3(gsl_vector_get(v, 0), gsl_vector_get(v, 1), gsl_vector_get(v, 2)));
 }
 
+// The largest sphere centred near `start` that overlaps none of the neighbour spheres and stays inside the
+// box (docs/theory.md, eq. 2): maximises the clearance f(c) = min(min_k |c - x_k| - r_k, distances of c to the
+// six faces) with GSL's Nelder-Mead simplex (f is not smooth where the nearest neighbour changes; the simplex
+// needs no gradient), from a simplex of edge `step`. Returns (centre, clearance = radius).
 std::pair<Vec3, double> largest_empty_sphere(const Cage& cage, const Vec3& start, double step) {
   gsl_multimin_function fn{&minus_clearance, 3, const_cast<Cage*>(&cage)};
   std::unique_ptr<gsl_vector, decltype(&gsl_vector_free)> x(gsl_vector_alloc(3), gsl_vector_free);
@@ -255,8 +256,9 @@ class Genesis {
   }
 
   // 3. Frictionless compaction (seed 001 "particle growing"): radii grown to their final values in stages,
-  // then on (or back) by the stress servo until the mean wall stress first reaches the target. Without
-  // friction the spheres slide past each other until the packing jams at random close packing.
+  // then on (or back) by the stress servo until the mean wall stress is within the tolerance of the target and
+  // the unbalanced-force ratio below kCompactionTolerance. Without friction the spheres slide past each other
+  // until the packing jams at random close packing.
   void compact() {
     const std::int64_t s0 = rep_.steps;
     for (int s = 1; s <= p_.growth_stages; ++s) {
@@ -290,7 +292,7 @@ class Genesis {
   }
 
   // Isotropic stress servo on the radii (Potyondy & Cundall 2004, section 3.1 step 2; docs/theory.md,
-  // eq. G1): every kChunk steps all radii are scaled by 1 + eps (centres kept), eps = kGain (sigma0 - sigma)
+  // eq. 1): every kChunk steps all radii are scaled by 1 + eps (centres kept), eps = kGain (sigma0 - sigma)
   // / K, K the affine stiffness, |eps| <= kMaxEps (10 x while the packing is loose), until done(sigma).
   template <class Done>
   void servo(Done done, const char* stage) {
@@ -348,7 +350,7 @@ class Genesis {
     return s;
   }
 
-  // d(mean stress) / d(radius strain) if all overlaps grew affinely (docs/theory.md, eq. G1): scaling radii
+  // d(mean stress) / d(radius strain) if all overlaps grew affinely (docs/theory.md, eq. 1): scaling radii
   // by (1 + eps) with centres fixed adds eps L to each overlap (L = R_i + R_j, or R at a wall), so by Love's
   // formula the mean stress grows by (eps / 3V) sum_c Kn_c L_c^2 with Kn = pi D E / 4. Non-affine relaxation
   // makes the real response softer, so the iteration approaches from one side.

@@ -6,9 +6,9 @@
 //  2. centres placed at random without overlap at reduced radii (initial_radius_factor x final), inside
 //     the six walls (platens z, side walls x and y);
 //  3. frictionless compaction: radii grown with friction 0 (compaction_friction) and without rotation, first in
-//     growth_stages stages to the final radii (velocities zeroed at each stage), then by a radius servo until
-//     the mean wall stress first reaches locked_in_stress: a frictionless packing jams at random close packing,
-//     a frictional one much looser;
+//     growth_stages stages to the final radii (velocities zeroed at each stage), then scaled by a radius servo
+//     until the mean wall stress is within stress_tolerance of locked_in_stress and the unbalanced-force ratio
+//     below 0.05: a frictionless packing jams at random close packing, a frictional one much looser;
 //  4. stabilisation with friction: the packing is handed to an engine with the stabilisation friction
 //     (engine.contact.friction; the experiment's mu) and rotation, and the radius servo holds the mean wall
 //     stress at locked_in_stress until the unbalanced-force ratio (mean |net force| / mean contact force) is
@@ -64,7 +64,7 @@ inline double genesis_expected_steps(double target_porosity, int growth_stages =
 }
 
 // The widest size law (largest / smallest diameter) the genesis takes; the scene parser refuses wider ones.
-inline constexpr double kMaxSizeRatio = 3.0;
+inline constexpr double kMaxSizeRatio = 5.0;
 
 struct RandomDensePackingParams {
   Box box{Vec3::Zero(), Vec3(0.1, 0.1, 0.2)};  // m (seed 001: 100 x 100 x 200 mm)

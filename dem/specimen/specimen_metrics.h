@@ -45,12 +45,12 @@ void remove_particles(Specimen& s, const std::vector<char>& drop);
 std::size_t remove_floaters(Specimen& s, unsigned min_contacts, double gap_tolerance);
 
 // Contact-normal fabric tensor phi_ij = <n_i n_j> over the pairs with gap <= gap_tolerance whose both
-// centres lie in `region` (docs/theory.md, eq. G3; trace 1, isotropic: I / 3).
+// centres lie in `region` (docs/theory.md, eq. 3; trace 1, isotropic: I / 3).
 Eigen::Matrix3d fabric_tensor(const Specimen& s, double gap_tolerance, const Box& region);
 // Largest |eigenvalue| of the deviator phi - I / 3 (0: isotropic; uniaxial fabric diag(a, a, 1 - 2a): |1/3 - a| x 2).
 double fabric_deviator(const Eigen::Matrix3d& phi);
 // Mechanical coordination number without rattlers (Thornton 2000): (2 C - N1) / (N - N0 - N1), N0 and N1 the
-// particles with 0 and 1 contacts, C the contacts (docs/theory.md, eq. G4).
+// particles with 0 and 1 contacts, C the contacts (docs/theory.md, eq. 4).
 double mechanical_coordination(const std::vector<unsigned>& count);
 
 struct SpecimenMetrics {

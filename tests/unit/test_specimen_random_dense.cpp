@@ -62,9 +62,11 @@ TEST(SpecimenRandomDense, ReachesRandomClosePacking) {
     EXPECT_GT(m.mechanical_coordination, 5.5) << "seed " << seed;       // within the bond gap tolerance
     EXPECT_GT(m.touching_mechanical_coordination, 4.0) << "seed " << seed;
     EXPECT_LE(m.touching_coordination, m.coordination) << "seed " << seed;
-    // Floaters: the treatment leaves none and removes fewer than it found.
+    // Floaters: the treatment leaves none, and removes at most 3 % of this wall-dominated cube (a removal
+    // can leave a neighbour with too few contacts, so the count removed may exceed the count found).
     EXPECT_EQ(m.floaters, 0u) << "seed " << seed;
-    EXPECT_LE(g.report.floaters_removed, g.report.floaters_found) << "seed " << seed;
+    EXPECT_LE(static_cast<double>(g.report.floaters_removed), 0.03 * static_cast<double>(g.report.particles_placed))
+        << "seed " << seed;
     // Before the treatment, at most 1 % of the interior particles are floaters (in this cube 58 % of the
     // particles are within a diameter of a wall, where most floaters are: 3 % of all here, 1 % in the
     // paper's prism).
@@ -121,9 +123,9 @@ TEST(SpecimenRandomDense, FloatersAreGrownRemovedOrKept) {
   EXPECT_GE(removed.report.floaters_removed, removed.report.floaters_found);
   EXPECT_EQ(removed.specimen.size(), removed.report.particles_placed - removed.report.floaters_removed);
   EXPECT_EQ(removed.report.metrics.floaters, 0u);
-  // Growing fixes most floaters and removes the rest, and adds no overlap: a grown floater at most touches.
+  // Growing fixes some floaters and removes the rest, and adds no overlap: a grown floater at most touches.
   EXPECT_GT(grown.report.floaters_grown, 0u);
-  EXPECT_LT(grown.report.floaters_removed, grown.report.floaters_found);
+  EXPECT_LT(grown.report.floaters_removed, removed.report.floaters_removed);  // growth spares some
   EXPECT_EQ(grown.report.metrics.floaters, 0u);
   EXPECT_EQ(grown.specimen.size(), kept.specimen.size() - grown.report.floaters_removed);
   // No overlap is deeper than those of the kept specimen (about 1e-5 D from the locked-in stress): a floater
@@ -242,24 +244,26 @@ TEST(SpecimenRandomDense, GenesisRunsOnTheThreadsItIsGiven) {
 }
 
 // Size laws outside the seed-001 one: a nearly monodisperse law (monodisperse spheres may order) and the
-// widest law taken (3 : 1) both end within the step bound; a wider one is refused with its value.
+// widest law taken (5 : 1, validation/stability's extreme case) both end within the step bound, denser than a
+// loose packing and without floaters (a wide law has many: small spheres rattle in the voids of large ones, and
+// are grown or removed); a wider one is refused with its value.
 TEST(SpecimenRandomDense, PathologicalSizeLawsEndWithinTheBoundOrAreRefused) {
-  for (auto [lo, hi] : {std::pair{0.999, 1.001}, std::pair{0.5, 1.5}}) {
+  for (auto [lo, hi] : {std::pair{0.999, 1.001}, std::pair{0.4, 2.0}}) {
     RandomDensePackingParams p = cube_params(2);
     p.sizes = SizeDistribution::uniform(7e-3, lo, hi);
     RandomDensePackingReport rep;
     ASSERT_NO_THROW(random_dense_packing(p, &rep)) << "sizes [" << lo << ", " << hi << "] D";
     EXPECT_LE(rep.steps, rep.step_bound);
     EXPECT_LE(rep.metrics.interior_porosity, 0.40) << "sizes [" << lo << ", " << hi << "] D";
-    EXPECT_LE(static_cast<double>(rep.metrics.floaters), 0.05 * static_cast<double>(rep.metrics.particles));
+    EXPECT_EQ(rep.metrics.floaters, 0u) << "sizes [" << lo << ", " << hi << "] D";
   }
   RandomDensePackingParams p = cube_params(2);
-  p.sizes = SizeDistribution::uniform(7e-3, 0.4, 1.6);
+  p.sizes = SizeDistribution::uniform(7e-3, 0.3, 1.8);
   try {
     random_dense_packing(p);
-    FAIL() << "a 4 : 1 size law was accepted";
+    FAIL() << "a 6 : 1 size law was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("spans 4 : 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("spans 6 : 1"), std::string::npos) << e.what();
   }
 }
 

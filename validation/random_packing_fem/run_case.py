@@ -98,6 +98,17 @@ def body(args, res):
         area_e = s0["specimen"]["effective_area_m2"]
         E0 = m0["E"] * area_e / (L * L)      # stress over the prism's section L x B, as the FEM's
         nu0 = m0["nu"]
+        # The FEM models the DEM material as an isotropic linear-elastic solid, which needs -1 < nu0 < 0.5; an
+        # apparent nu0 outside that range means the comparison cannot be made for this size (a failed row, not
+        # a crash).
+        admissible = -1.0 < nu0 < 0.5
+        res.add(f"{tag}: nu0 of the frictionless DEM within the isotropic elastic range (-1, 0.5)", "-", 0.5,
+                "isotropic linear elasticity (the FEM's material model)", nu0, 0.0, run_time_s=t0, error_kind="absolute",
+                error=0.0 if admissible else max(abs(nu0 - 0.5) if nu0 >= 0.5 else abs(nu0 + 1.0), 1e-12))
+        if not admissible:
+            res.note(f"{tag}: E0 = {E0:.4e} Pa, nu0 = {nu0:.4f} (frictionless DEM interior): no isotropic elastic solid "
+                     "has this Poisson's ratio, so no FEM comparison for this size")
+            continue
         # (3) seed-001 platens
         t1, s1, f1 = run(args, f"{tag}_mu05", scene(L, H, D, 0.5, strain), specimen=f0 / "run.h5")
         m1 = lt.measure(f1)

@@ -36,12 +36,13 @@ import vlib  # noqa: E402
 # Cases that run as an ensemble of ranks (validation/size_study/README.md).
 ENSEMBLES = {"size_study"}
 # Run time of each case on one core, in seconds, measured on the 2-core machine (validation/README.md, "Run
-# times", 2026-12-15); used only to start the longest tasks first. A case missing here counts as 60 s.
+# times", 2026-12-15, and 2026-12-18 for the quick modes and the full size study); used only to start the
+# longest tasks first. A case missing here counts as 60 s.
 COST_HINT_S = {
-    "quick": {"convergence": 32, "lattice_elasticity": 33, "random_packing_fem": 4, "seed000_kaiser": 9,
-              "seed001_paper": 24, "size_study": 16, "stability": 37, "strength_sampling": 3},
+    "quick": {"convergence": 31, "lattice_elasticity": 31, "random_packing_fem": 2, "seed000_kaiser": 9,
+              "seed001_paper": 154, "size_study": 124, "stability": 30, "strength_sampling": 2},
     "full": {"convergence": 389, "lattice_elasticity": 114, "random_packing_fem": 395, "seed000_kaiser": 122,
-             "seed001_paper": 383, "size_study": 5356, "stability": 38, "strength_sampling": 86},
+             "seed001_paper": 383, "size_study": 4003, "stability": 38, "strength_sampling": 86},
 }
 
 
