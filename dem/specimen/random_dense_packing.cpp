@@ -378,10 +378,7 @@ class Genesis {
   void treat_floaters(Specimen& s) {
     const double tol = p_.bond_gap_tolerance * p_.sizes.mean_diameter;
     std::vector<char> floater(s.size(), 0);
-    {
-      const auto count = contact_counts(s.size(), near_pairs(s.position, s.radius, tol));
-      for (std::size_t k = 0; k < s.size(); ++k) floater[k] = count[k] < p_.floater_min_contacts ? 1 : 0;
-    }
+    for (std::size_t k : find_floaters(s, p_.floater_min_contacts, tol)) floater[k] = 1;
     rep_.floaters_found = static_cast<std::size_t>(std::count(floater.begin(), floater.end(), 1));
     if (p_.floaters == FloaterTreatment::Remove) rep_.floaters_removed = remove_floaters(s, p_.floater_min_contacts, tol);
     if (p_.floaters != FloaterTreatment::Grow || rep_.floaters_found == 0) return;
