@@ -16,7 +16,8 @@ namespace rockdem {
 namespace {
 
 constexpr std::uint64_t kMagic = 0x6b63656d6b636f72ULL;  // "rockmeck"
-constexpr std::uint64_t kVersion = 2;  // 2: the contact list holds every intact bond's pair (fused bonds)
+constexpr std::uint64_t kVersion = 3;  // 2: the contact list holds every intact bond's pair (fused bonds);
+                                       // 3: local damping torques, bond_only rest overlaps
 
 class Writer {
  public:
@@ -77,6 +78,7 @@ void Simulation::transfer(IO& io) {
   io.value(e_boundary_); io.value(e_dashpot_); io.value(e_friction_); io.value(e_local_); io.value(e_released_);
   io.value(e_initial_);
   io.vec(fdamp_);
+  io.vec(tdamp_);
   auto& p = p_;
   io.vec(p.x); io.vec(p.v); io.vec(p.w); io.vec(p.f); io.vec(p.t);
   io.vec(p.r); io.vec(p.m); io.vec(p.inertia); io.vec(p.fixed); io.vec(p.broken); io.vec(p.x_ref); io.vec(p.r_ref);
@@ -86,7 +88,7 @@ void Simulation::transfer(IO& io) {
   io.vec(wc.p); io.vec(wc.wall); io.vec(wc.hist); io.vec(wc.f); io.vec(wc.t); io.vec(wc.touching);
   auto& b = bonds_;
   io.vec(b.radius); io.vec(b.area); io.vec(b.inertia); io.vec(b.polar); io.vec(b.kn); io.vec(b.ks);
-  io.vec(b.fn); io.vec(b.mn); io.vec(b.fs); io.vec(b.ms); io.vec(b.ft); io.vec(b.broken);
+  io.vec(b.fn); io.vec(b.mn); io.vec(b.fs); io.vec(b.ms); io.vec(b.ft); io.vec(b.broken); io.vec(b.rest);
   io.value(b.intact);
   io.vec(walls_);
   io.vec(events_);

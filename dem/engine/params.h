@@ -22,6 +22,8 @@ struct ContactParams {
   double poisson_ratio = 0.25;      // hertz_mindlin only
   double hertz_reference_overlap = 0.01;  // hertz_mindlin: overlap / R* at which the tangent stiffness
                                           // enters the critical time step
+  double wall_stiffness = 0.0;      // N/m, Kn of every sphere-wall contact (Ks = stiffness_ratio x it); 0: the
+                                    // sphere's own Kn = pi d E / 4 (linear law only; theory.md eq. 9)
 
   // zeta from e for a linear spring-dashpot: zeta = -ln e / sqrt(pi^2 + ln^2 e) (VALIDATION_NOTES.md).
   double zeta() const {
@@ -32,12 +34,25 @@ struct ContactParams {
   }
 };
 
+// How a bonded pair carries load (theory.md eqs. 6-7).
+enum class PairStiffness {
+  Parallel,  // the contact springs (compression only) act in parallel with the bond (PC04)
+  BondOnly,  // while intact the bond alone carries the pair, with the contact's Kn and Ks in tension and
+             // compression alike; at the break the contact takes over the bond's force (contact_kernel.h)
+};
+
 // Parallel bonds (Potyondy & Cundall 2004). Strengths come per bond from Specimen::bonds.
 struct BondParams {
   std::string law = "parallel_bond";  // registry name (model/registry.cpp)
   double radius_multiplier = 1.0;     // lambda-bar: R-bar = lambda-bar min(R_A, R_B)
-  double youngs_modulus = 150e9;      // E-bar, Pa: kn-bar = E-bar / (R_A + R_B)
-  double stiffness_ratio = 5.0;       // kappa-bar = kn-bar / ks-bar (5 matches Ks/Kn = 0.2 of the contacts)
+  double youngs_modulus = 150e9;      // E-bar, Pa: kn-bar = E-bar / (R_A + R_B) (parallel only)
+  double stiffness_ratio = 5.0;       // kappa-bar = kn-bar / ks-bar (5 matches Ks/Kn = 0.2 of the contacts);
+                                      // bond_only: the engine sets 1 / (Ks / Kn) of the contact law
+  PairStiffness pair_stiffness = PairStiffness::Parallel;
+  double moment_weight = 1.0;         // beta-bar in [0, 1]: weight of the moments in the strength check
+                                      // (1: seed 000 eqs. 1-2; 0: seed 001's force-only criteria; eq. 8)
+  double pair_kn_per_diameter = 0.0;  // bond_only: pi E / 4 of the contact law (kn-bar A = Kn = this x D), set
+                                      // by the engine
 };
 
 struct IntegrationParams {
@@ -46,6 +61,7 @@ struct IntegrationParams {
   bool adapt_dt = false;           // recompute dt = safety * critical at every neighbour rebuild (genesis)
   bool rotation = true;            // integrate rotations (off: no torques, no moments, no spins)
   double local_damping = 0.0;      // alpha, PFC-style local (non-viscous) damping: F_d = -alpha |F| sign(v)
+  bool rotational_damping = true;  // the same on the spins, M_d = -alpha |M| sign(w) (PFC; theory.md eq. 10)
   double skin = -1.0;              // Verlet skin, m; < 0: 0.1 x mean particle diameter
   int threads = 0;                 // OpenMP threads; 0: the OpenMP default
   double max_speed = 0.0;          // blow-up bound, m/s; 0: a particle may move at most 5 % of the

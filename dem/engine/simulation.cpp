@@ -80,8 +80,25 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
     throw std::invalid_argument(fmt::format("density_scaling {} must be a finite number >= 1", ip.density_scaling));
   if (!(ip.safety > 0.0 && ip.safety <= 1.0))
     throw std::invalid_argument(fmt::format("time step safety factor {} must be in (0, 1]", ip.safety));
+  if (c.wall_stiffness != 0.0 && !(c.wall_stiffness > 0.0 && std::isfinite(c.wall_stiffness) && c.law == "linear"))
+    throw std::invalid_argument(fmt::format("wall_stiffness {} N/m: must be finite and > 0, with the linear contact law",
+                                            c.wall_stiffness));
+  const auto& bp = params.bond;
+  if (!(bp.moment_weight >= 0.0 && bp.moment_weight <= 1.0))
+    throw std::invalid_argument(fmt::format("bond moment_weight {} must be in [0, 1]", bp.moment_weight));
+  bond_only_ = bp.pair_stiffness == PairStiffness::BondOnly && !s.bonds.empty();
+  if (bond_only_) {
+    // The bonded pair is one spring pair with the contact's Kn and Ks (theory.md eq. 6); the contact takes over
+    // in the same pass when the bond fails (contact_kernel.h handover_pair).
+    if (c.law != "linear" || !(c.stiffness_ratio > 0.0))
+      throw std::invalid_argument("pair_stiffness bond_only needs the linear contact law with Ks / Kn > 0");
+    if (!ip.fused_bonds || bp.law != "parallel_bond")
+      throw std::invalid_argument("pair_stiffness bond_only needs the parallel bond in the contact pass (fused_bonds)");
+    params_.bond.pair_kn_per_diameter = M_PI * c.youngs_modulus / 4.0;
+    params_.bond.stiffness_ratio = 1.0 / c.stiffness_ratio;
+  }
   contact_law_ = make_contact_law(c);
-  if (!s.bonds.empty()) bond_law_ = make_bond_law(params.bond);
+  if (!s.bonds.empty()) bond_law_ = make_bond_law(params_.bond);
   set_threads(ip.threads);
 
   // Particles in canonical order.
@@ -154,6 +171,7 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
   B.fn.assign(nb, 0.0); B.mn.assign(nb, 0.0);
   B.fs.assign(nb, Vec3::Zero()); B.ms.assign(nb, Vec3::Zero());
   B.broken.assign(nb, kIntact);
+  B.rest.assign(nb, 0.0);
   B.intact = nb;
   for (std::size_t k = 0; k < nb; ++k) {
     const std::size_t src = border[k];
@@ -163,6 +181,12 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
     B.sigma_c[k] = s.bonds[src].tensile_strength;
     B.tau_c[k] = s.bonds[src].shear_strength;
     bond_law_->setup(p_, B, k);
+    if (bond_only_) {
+      // The bond takes over the elastic force of the pair's contact at bonding, Kn times the overlap, so that
+      // the locked-in stress of the genesis stays (theory.md eq. 7).
+      const double delta = p_.r[B.a[k]] + p_.r[B.b[k]] - (p_.x[B.b[k]] - p_.x[B.a[k]]).norm();
+      if (delta > 0.0) B.fn[k] = B.kn[k] * B.area[k] * delta;
+    }
   }
   // Per-particle bond lists, partners ascending (bonds are sorted by (a, b)).
   bcsr_start_.assign(n + 1, 0);
@@ -187,6 +211,7 @@ Simulation::Simulation(const Specimen& s, const SimulationParams& params) : para
   wsum_.reserve(512);
   psum_.resize(chunk_count(n));
   if (ip.local_damping > 0.0) fdamp_.assign(n, Vec3::Zero());
+  if (ip.local_damping > 0.0 && ip.rotational_damping && ip.rotation) tdamp_.assign(n, Vec3::Zero());
 
   double dmean = 0.0;
   for (double r : p_.r) dmean += 2.0 * r;
@@ -274,7 +299,7 @@ inline double Simulation::kick_drift_one(std::size_t k, double hdt, double dt, b
     Vec3 f = p_.f[k];
     if (!fdamp_.empty()) f += fdamp_[k];
     p_.v[k] += (hdt / p_.m[k]) * f;
-    if (rot) p_.w[k] += (hdt / p_.inertia[k]) * p_.t[k];
+    if (rot) p_.w[k] += (hdt / p_.inertia[k]) * (tdamp_.empty() ? p_.t[k] : Vec3(p_.t[k] + tdamp_[k]));
   }
   p_.x[k] += dt * p_.v[k];
   const double dx2 = (p_.x[k] - p_.x_ref[k]).squaredNorm();
@@ -389,7 +414,8 @@ void Simulation::rebuild() {
 }
 
 // With bonds in the contact pass, every intact bond's pair must be a candidate, also one whose gap has
-// grown beyond the skin: the candidates (sorted) and the intact bonds (sorted by (a, b)) are merged.
+// grown beyond the skin: the candidates (sorted) and the intact bonds (sorted by (a, b)) are merged. So must,
+// with bond_only, a broken bond's pair whose contact closes before the spheres touch (rest < 0).
 void Simulation::add_bonded_pairs() {
   const std::size_t nc = new_i_.size();
   merged_i_.clear();
@@ -398,7 +424,7 @@ void Simulation::add_bonded_pairs() {
   reserve_headroom(merged_j_, nc + bonds_.intact);
   std::size_t o = 0;
   for (std::size_t k = 0; k < bonds_.size(); ++k) {
-    if (bonds_.broken[k] != kIntact) continue;
+    if (bonds_.broken[k] != kIntact && !(bond_only_ && bonds_.rest[k] < 0.0)) continue;
     const std::uint32_t a = bonds_.a[k], b = bonds_.b[k];
     for (; o < nc && (new_i_[o] < a || (new_i_[o] == a && new_j_[o] < b)); ++o) {
       merged_i_.push_back(new_i_[o]);
@@ -415,16 +441,18 @@ void Simulation::add_bonded_pairs() {
 }
 
 // PairContacts::bond: the intact bond of each pair (both lists sorted by (i, j)), when bonds run in the
-// contact pass; kNoBond everywhere otherwise.
+// contact pass; kNoBond everywhere otherwise. With bond_only also a broken bond of a candidate pair (its rest
+// overlap is the contact's, contact_kernel.h).
 void Simulation::map_bonds_to_contacts() {
   const std::size_t nc = c_.size(), nb = bonds_.size();
   std::fill(c_.bond.begin(), c_.bond.end(), PairContacts::kNoBond);
   if (!fused_) return;
   for (std::size_t k = 0, o = 0; k < nb; ++k) {
-    if (bonds_.broken[k] != kIntact) continue;
+    if (bonds_.broken[k] != kIntact && !bond_only_) continue;
     const std::uint32_t a = bonds_.a[k], b = bonds_.b[k];
     while (o < nc && (c_.i[o] < a || (c_.i[o] == a && c_.j[o] < b))) ++o;
     if (o < nc && c_.i[o] == a && c_.j[o] == b) c_.bond[o] = static_cast<std::uint32_t>(k);
+    else if (bonds_.broken[k] != kIntact && bonds_.rest[k] >= 0.0) continue;  // apart: no contact
     else throw std::logic_error(fmt::format("bond {}-{} is not in the contact list", p_.id[a], p_.id[b]));
   }
 }
@@ -466,6 +494,7 @@ void Simulation::update_critical_dt() {
   for (std::size_t k = 0; k < c_.size(); ++k) {
     const std::uint32_t i = c_.i[k], j = c_.j[k];
     if (c_.bond[k] != PairContacts::kNoBond) {  // a bonded pair beyond the skin is no contact candidate
+      if (bond_only_ && bonds_.broken[c_.bond[k]] == kIntact) continue;  // the bond alone carries the pair
       const double cut = p_.r[i] + p_.r[j] + skin_;  // (the cell list's test, neighbor_search.cpp)
       if (!((p_.x[j] - p_.x[i]).squaredNorm() < cut * cut)) continue;
     }
@@ -514,10 +543,13 @@ void Simulation::update_critical_dt() {
 void Simulation::compute_forces() {
   ContactStepInfo ci{dt_, params_.integration.rotation, params_.integration.track_energy};
   ci.lanes = params_.integration.simd_pairs;
-  const bool fused = fused_ && bonds_.intact > 0;
+  // bond_only: the pass also runs after the last bond broke, for the contacts' rest overlaps.
+  const bool fused = fused_ && (bonds_.intact > 0 || bond_only_);
   if (fused) {
     ci.bonds = &bonds_;
     ci.bond_inv_kappa = 1.0 / params_.bond.stiffness_ratio;
+    ci.bond_moment_weight = params_.bond.moment_weight;
+    ci.bond_only = bond_only_;
   }
   const BondStepInfo bi{dt_, params_.integration.rotation};
   const std::size_t ncc = csum_.size();
@@ -604,6 +636,14 @@ void Simulation::process_breaks(bool fused) {
       ev.strain_energy = bond_law_->strain_energy(bonds_, k);
       events_.push_back(ev);
       e_released_ += ev.strain_energy;
+      if (bond_only_ && ev.normal_force > 0.0) {
+        // The contact holds what the handover passed on (contact_kernel.h handover_pair): the normal spring's
+        // energy and that of the shear spring after the Coulomb limit; the rest is released.
+        const double kna = bonds_.kn[k] * bonds_.area[k], ksa = bonds_.ks[k] * bonds_.area[k];
+        const double fs = std::min(ev.shear_force.norm(), params_.contact.friction * ev.normal_force);
+        e_released_ -= 0.5 * ev.normal_force * ev.normal_force / kna +
+                       (params_.contact.friction > 0.0 ? 0.5 * fs * fs / ksa : 0.0);
+      }
       bonds_.broken[k] = kBroken;
       --bonds_.intact;
       ++p_.broken[a];
@@ -631,6 +671,13 @@ inline void accumulate(const std::uint32_t* first, const std::uint32_t* last, co
   acc[0] = fx; acc[1] = fy; acc[2] = fz; acc[3] = tx; acc[4] = ty; acc[5] = tz;
 }
 
+// PFC local damping of one vector (theory.md eq. 10): -alpha |F_i| sign(v_i) per component.
+inline Vec3 local_damping_of(const Vec3& F, const Vec3& v, double alpha) {
+  Vec3 fd;
+  for (int d = 0; d < 3; ++d) fd[d] = v[d] > 0.0 ? -alpha * std::abs(F[d]) : (v[d] < 0.0 ? alpha * std::abs(F[d]) : 0.0);
+  return fd;
+}
+
 // Sum per particle in a fixed order (contacts by partner, bonds by partner, walls by index), local
 // damping, then v(n+1) = v(n+1/2) + dt/2 a(n+1) (kick = false at construction: forces only); with
 // drift_next, the next step's kick-drift follows in the same pass.
@@ -640,6 +687,7 @@ void Simulation::gather_kick(bool kick, bool drift_next) {
   const bool rot = params_.integration.rotation;
   const double alpha = params_.integration.local_damping;
   const bool energy = params_.integration.track_energy;
+  const bool damp_spin = !tdamp_.empty();
   // Blow-up bound: the given speed, or no particle moving more than 5 % of the smallest radius per step.
   const double bound = max_speed_ > 0.0 ? max_speed_ : 0.05 * rmin_ / dt_;
   const std::size_t n = p_.size();
@@ -671,21 +719,24 @@ void Simulation::gather_kick(bool kick, bool drift_next) {
         if (drift_next) moved = std::max(moved, kick_drift_one(k, hdt_next, dt_next, rot));
         continue;
       }
-      Vec3 Ft = F;
+      Vec3 Ft = F, Tt = T;
       if (alpha > 0.0) {
-        // PFC local damping: F_d,i = -alpha |F_i| sign(v_i), per component, with v = v(n+1/2).
-        Vec3 fd;
-        for (int d = 0; d < 3; ++d) {
-          const double vd = p_.v[k][d];
-          fd[d] = vd > 0.0 ? -alpha * std::abs(F[d]) : (vd < 0.0 ? alpha * std::abs(F[d]) : 0.0);
-        }
+        // PFC local damping (theory.md eq. 10): F_d,i = -alpha |F_i| sign(v_i), per component, with
+        // v = v(n+1/2); the same for the torque and the spin where rotational damping is on.
+        const Vec3 fd = local_damping_of(F, p_.v[k], alpha);
         fdamp_[k] = fd;
         Ft += fd;
         if (energy && kick) local -= fd.dot(p_.v[k]) * dt_;
+        if (damp_spin) {
+          const Vec3 md = local_damping_of(T, p_.w[k], alpha);
+          tdamp_[k] = md;
+          Tt += md;
+          if (energy && kick) local -= md.dot(p_.w[k]) * dt_;
+        }
       }
       if (!kick) continue;
       p_.v[k] += (hdt / p_.m[k]) * Ft;
-      if (rot) p_.w[k] += (hdt / p_.inertia[k]) * T;
+      if (rot) p_.w[k] += (hdt / p_.inertia[k]) * Tt;
       const double v2 = p_.v[k].squaredNorm() + (rot ? p_.w[k].squaredNorm() * p_.r[k] * p_.r[k] : 0.0);
       if (bad < 0 && !(v2 <= bound * bound)) bad = static_cast<std::int64_t>(k);
       if (drift_next) moved = std::max(moved, kick_drift_one(k, hdt_next, dt_next, rot));
@@ -876,7 +927,10 @@ EnergyBalance Simulation::energy() const {
   for (std::size_t k = 0; k < c_.size(); ++k) {
     if (!c_.touching[k]) continue;
     const std::uint32_t i = c_.i[k], j = c_.j[k];
-    const double delta = p_.r[i] + p_.r[j] - (p_.x[j] - p_.x[i]).norm();
+    double rest = 0.0;
+    if (const std::uint32_t b = c_.bond[k]; bond_only_ && b != PairContacts::kNoBond && bonds_.broken[b] != kIntact)
+      rest = bonds_.rest[b];
+    const double delta = p_.r[i] + p_.r[j] - (p_.x[j] - p_.x[i]).norm() - rest;
     if (delta > 0.0) e.contact_strain += contact_law_->strain_energy(delta, p_.r[i], p_.r[j], c_.hist[k]);
   }
   for (std::size_t k = 0; k < wc_.size(); ++k) {

@@ -176,6 +176,7 @@ class Simulation {
   std::vector<BreakEvent> events_;
   std::size_t events_seen_ = 0;
   std::vector<Vec3> fdamp_;  // local damping force (alpha > 0)
+  std::vector<Vec3> tdamp_;  // local damping torque (alpha > 0 with rotational damping)
 
   // per-particle CSR lists in a fixed order: entry = 2 * index + (1 if the particle is the second body)
   std::vector<std::uint32_t> ccsr_start_, ccsr_;
@@ -192,6 +193,7 @@ class Simulation {
     std::int64_t bad = -1;
   };
   std::vector<ChunkSums> csum_, wsum_, bsum_, psum_;
+  bool bond_only_ = false;  // PairStiffness::BondOnly with bonds (params.h)
   bool fused_ = false;  // parallel bonds run in the contact pass (IntegrationParams::fused_bonds)
   std::vector<double> ktr_, krot_;
 

@@ -86,6 +86,9 @@ struct BondStore {
   std::vector<Vec3> ft;                // the bond law's own pass only (fused: empty, PairContacts::ft holds
                                        // them): as PairContacts::ft, force, torque on a; force, torque on b
   std::vector<std::uint8_t> broken;
+  // bond_only pairs (params.h PairStiffness): after the break, the overlap at which the pair's contact force
+  // is zero, set so that the contact's force continues the bond's (theory.md eq. 7); 0 otherwise.
+  std::vector<double> rest;
   std::size_t intact = 0;
   std::size_t size() const { return a.size(); }
 };

@@ -580,7 +580,21 @@ void check_scene(const Scene& s, const Reader& r) {
   if (s.bonds.enabled) {
     check_distribution(c, "bonds.tensile", s.bonds.tensile);
     if (s.bonds.shear_mode == ShearStrengthMode::Distribution) check_distribution(c, "bonds.shear", s.bonds.shear);
+    if (s.bonds.pair_stiffness == PairStiffnessModel::BondOnly) {
+      // The bonded pair's stiffness is then the contact's (theory.md eq. 6): a bond stiffness key would be ignored.
+      for (const char* key : {"bonds.modulus", "bonds.stiffness_ratio"})
+        if (s.given(key))
+          c.fail(key, c.value(key),
+                 "no value: with bonds.pair_stiffness = \"bond_only\" the bond's stiffness is the contact's, kn-bar A = "
+                 "Kn = pi D E / 4 and ks-bar A = Ks = material.ks_over_kn x Kn");
+      if (s.material.contact_law != ContactModel::Linear)
+        c.fail("bonds.pair_stiffness", c.value("bonds.pair_stiffness"),
+               "\"parallel\" with material.contact_law = \"hertz_mindlin\" (bond_only takes the linear law's Kn and Ks)");
+    }
   }
+  if (s.loading.platen_stiffness && s.material.contact_law != ContactModel::Linear)
+    c.fail("loading.platen_stiffness", c.value("loading.platen_stiffness"),
+           "no value with material.contact_law = \"hertz_mindlin\" (the platen stiffness is the linear law's Kn)");
 
   const auto& cy = s.loading.cyclic;
   if (s.loading.protocol == Protocol::Cyclic) {

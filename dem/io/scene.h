@@ -45,6 +45,7 @@ enum class Packing { SimpleCubic, Fcc, Hcp, RandomDense };
 enum class SizeLaw { Uniform, TruncatedNormal };
 enum class ContactModel { Linear, HertzMindlin };
 enum class BondModel { ParallelBond };
+enum class PairStiffnessModel { Parallel, BondOnly };  // bonds.pair_stiffness (engine/params.h PairStiffness)
 enum class StrengthLaw { Normal, Weibull };
 enum class ShearStrengthMode { Ratio, Distribution };
 enum class Protocol { Monotonic, Cyclic };
@@ -101,6 +102,8 @@ struct BondsParams {
   double modulus = 0.0;              // Pa, E-bar
   double stiffness_ratio = 5.0;      // -, kappa-bar = kn-bar / ks-bar
   double gap_tolerance = 0.05;       // -, bond pairs whose surface gap <= tol * min(Ra, Rb)
+  PairStiffnessModel pair_stiffness = PairStiffnessModel::Parallel;
+  double moment_weight = 1.0;        // -, beta-bar of the strength check (theory.md eq. 8)
   StrengthDistributionParams tensile;
   ShearStrengthMode shear_mode = ShearStrengthMode::Ratio;
   double shear_ratio = 2.5;          // -, tau_c = ratio * sigma_c (seed 001)
@@ -127,6 +130,7 @@ struct LoadingParams {
   double strain_limit = 0.02;        // -, stop at this axial strain
   double post_peak_fraction = 0.8;   // -, stop when stress < fraction * peak after the peak
   std::optional<double> platen_friction;  // -, particle-platen friction; unset: material.friction
+  std::optional<double> platen_stiffness; // N/m, Kn of a particle-platen contact; unset: pi D E / 4 (mean D)
   CyclicParams cyclic;
 };
 
@@ -157,6 +161,7 @@ struct NumericsParams {
   double safety_factor = 0.3;         // -, dt = safety * dt_crit
   std::optional<double> fixed_dt;     // s, overrides the automatic step
   double local_damping = 0.7;         // -, alpha of local (non-viscous) damping
+  bool rotational_damping = true;     // local damping also on the spins (theory.md eq. 10)
   double density_scaling = 1.0;       // -, inertial mass / physical mass (engine/params.h)
   int threads = 0;                    // 0: all available (OpenMP default)
   double verlet_skin = 0.05;          // -, skin as a fraction of the mean diameter

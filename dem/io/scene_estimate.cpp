@@ -59,9 +59,12 @@ SceneEstimate estimate_scene(const Scene& s) {
   double kn_bar_area = 0.0, ks_bar_area = 0.0, bend = 0.0, twist = 0.0;
   if (s.bonds.enabled) {
     const double Rb = s.bonds.radius_multiplier * R;            // R-bar = lambda-bar min(Ra, Rb)
-    const double kn_bar = s.bonds.modulus / (2.0 * R);          // kn-bar = E-bar / (Ra + Rb)
-    const double ks_bar = kn_bar / s.bonds.stiffness_ratio;     // ks-bar = kn-bar / kappa-bar
     const double A = M_PI * Rb * Rb, I = M_PI * std::pow(Rb, 4) / 4.0, J = M_PI * std::pow(Rb, 4) / 2.0;
+    const bool bond_only = s.bonds.pair_stiffness == PairStiffnessModel::BondOnly;
+    // kn-bar = E-bar / (Ra + Rb); bond_only: kn-bar A = Kn of the pair (theory.md eq. 6)
+    const double kn_bar = bond_only ? M_PI * dmin * s.material.youngs_modulus / 4.0 / A : s.bonds.modulus / (2.0 * R);
+    // ks-bar = kn-bar / kappa-bar
+    const double ks_bar = bond_only ? s.material.ks_over_kn * kn_bar : kn_bar / s.bonds.stiffness_ratio;
     kn_bar_area = kn_bar * A;
     ks_bar_area = ks_bar * A;
     bend = kn_bar * I;

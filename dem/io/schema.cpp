@@ -247,17 +247,29 @@ std::vector<KeySpec> build_schema() {
                       [](auto& s) -> auto& { return s.bonds.enabled; }));
   t.push_back(choice("bonds.law", {"parallel_bond"}, 0, "bond law (Potyondy & Cundall 2004)",
                      [](auto& s) -> auto& { return s.bonds.law; }));
+  t.push_back(choice("bonds.pair_stiffness", {"parallel", "bond_only"}, 0,
+                     "how a bonded pair carries load: contact springs in parallel with the bond (Potyondy & Cundall "
+                     "2004), or the bond alone with the contact's Kn and Ks in tension and compression, the contact "
+                     "taking over the bond's force at the break (seed 001 Fig. 1; theory.md eqs. 6-7)",
+                     [](auto& s) -> auto& { return s.bonds.pair_stiffness; }));
   t.push_back(real("bonds.radius_multiplier", "-", between(0.0, 2.0, true, false), 1.0,
                    "lambda-bar: bond radius = lambda-bar * min(Ra, Rb) (provisional, to be calibrated)",
                    [](auto& s) -> auto& { return s.bonds.radius_multiplier; }));
   t.push_back(real("bonds.modulus", "Pa", positive(), 150e9,
-                   "E-bar: bond normal stiffness per area kn-bar = E-bar / (Ra + Rb) (provisional = E, to be calibrated)",
+                   "E-bar: bond normal stiffness per area kn-bar = E-bar / (Ra + Rb) (pair_stiffness = parallel only; "
+                   "provisional = E, to be calibrated)",
                    [](auto& s) -> auto& { return s.bonds.modulus; }));
   t.push_back(real("bonds.stiffness_ratio", "-", positive(), 5.0,
-                   "kappa-bar = kn-bar / ks-bar (provisional = 1 / 0.2, to be calibrated)",
+                   "kappa-bar = kn-bar / ks-bar (pair_stiffness = parallel only; provisional = 1 / 0.2)",
                    [](auto& s) -> auto& { return s.bonds.stiffness_ratio; }));
+  t.push_back(real("bonds.moment_weight", "-", between(0.0, 1.0), 1.0,
+                   "beta-bar: weight of the bending and twisting moments in the strength check, sigma_max = -Fn/A + "
+                   "beta |Ms| R/I, tau_max = |Fs|/A + beta |Mn| R/J (1: seed 000 eqs. 1-2; 0: seed 001's force-only "
+                   "criteria; theory.md eq. 8); the moments are carried either way",
+                   [](auto& s) -> auto& { return s.bonds.moment_weight; }));
   t.push_back(real("bonds.gap_tolerance", "-", nonnegative(), 0.05,
-                   "bond pairs whose surface gap is at most this fraction of the smaller radius",
+                   "bond every pair whose surface gap is at most this fraction of the smaller radius, i.e. about "
+                   "half this fraction of D (0.05: gaps up to 0.025 D are bonded; theory.md eq. 5a)",
                    [](auto& s) -> auto& { return s.bonds.gap_tolerance; }));
   strength_keys(t, "bonds.tensile", 50e6, 6.0, [](Scene& s) -> StrengthDistributionParams& { return s.bonds.tensile; },
                 [](const Scene& s) -> const StrengthDistributionParams& { return s.bonds.tensile; });
@@ -279,6 +291,11 @@ std::vector<KeySpec> build_schema() {
   t.push_back(real("loading.post_peak_fraction", "-", between(0.0, 1.0, false, true), 0.8,
                    "stop when the stress has fallen below this fraction of its peak (0: never)",
                    [](auto& s) -> auto& { return s.loading.post_peak_fraction; }));
+  t.push_back(real_opt("loading.platen_stiffness", "N/m", positive(),
+                       "normal stiffness Kn of every particle-platen contact (Ks = material.ks_over_kn x Kn); default "
+                       "pi D E / 4 with the mean diameter D and the particle modulus E, a constant that does not "
+                       "follow a later change of the particle modulus unless left unset (linear law; theory.md eq. 9)",
+                       [](auto& s) -> auto& { return s.loading.platen_stiffness; }));
   t.push_back(real_opt("loading.platen_friction", "-", nonnegative(),
                        "friction coefficient of the particle-platen contacts (default: material.friction, as in "
                        "seed 001; 0: frictionless platens)",
@@ -357,6 +374,10 @@ std::vector<KeySpec> build_schema() {
   t.push_back(real("numerics.local_damping", "-", between(0.0, 1.0, false, true), 0.7,
                    "local damping alpha (force opposed to velocity, Potyondy & Cundall 2004; provisional)",
                    [](auto& s) -> auto& { return s.numerics.local_damping; }));
+  t.push_back(boolean("numerics.rotational_damping", true,
+                      "local damping also on the rotations, M_d = -alpha |M| sign(omega) per component, as PFC does "
+                      "(theory.md eq. 10); false: forces only",
+                      [](auto& s) -> auto& { return s.numerics.rotational_damping; }));
   t.push_back(real("numerics.density_scaling", "-", between(1.0, 1.0e4), 1.0,
                    "inertial mass / physical mass: dt grows by sqrt(s); the motion is that of the unscaled "
                    "specimen at sqrt(s) x the platen speed (keep it quasi-static: validation/convergence)",

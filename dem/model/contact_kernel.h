@@ -70,10 +70,56 @@ template <class Law, bool Shear, bool Slip>
   return fj;
 }
 
+// bond_only (theory.md eq. 7): the bond bk of pair record k failed this step, and the pair's contact takes it
+// over. The bond's state at failure (normal force fn, compression > 0; shear force fs on j) becomes the
+// contact's: its zero-force overlap rest = delta - fn / Kn, so that the contact's normal force Kn (delta - rest)
+// equals fn now and goes on with the bond's normal stiffness (kn-bar A = Kn); its shear history holds fs,
+// limited by Coulomb (|Fs| <= mu fn). A bond that failed in tension (fn <= 0) leaves an open contact that
+// closes when the pair is pressed back to the bond's rest overlap. The record gets the contact's force of this
+// step; the bond's moments are released. The scalar and the block kernel both call this on the positions, so
+// that they agree exactly.
+template <class Law, bool Rot>
+inline void handover_pair(const Law& law, const ParticleStore& p, PairContacts& c, std::size_t k,
+                          const BondView& bonds, std::uint32_t bk) {
+  const std::uint32_t i = c.i[k], j = c.j[k];
+  const Vec3 d = p.x[j] - p.x[i];
+  const double dist = std::sqrt(d.squaredNorm());
+  const Vec3 n = d * (1.0 / dist);
+  const double rsum = p.r[i] + p.r[j];
+  const double delta = rsum - dist;
+  const double li = p.r[i] - 0.5 * delta, lj = dist - li;
+  const double mstar = p.m[i] * p.m[j] / (p.m[i] + p.m[j]);
+  const auto pc = law.pair(rsum, p.r[i] * p.r[j] / rsum, mstar, delta, false);
+  const double fn = bonds.fn[bk];
+  bonds.rest[bk] = delta - fn / pc.kn;
+  Vec3 f = Vec3::Zero();
+  if (fn > 0.0) {
+    Vec3 fs = bonds.fs[bk];
+    const double limit = law.mu * fn;
+    const double fs2 = fs.squaredNorm();
+    if (fs2 > limit * limit) fs *= limit / std::sqrt(fs2);
+    law.set_shear_force(c.hist[k], fs, pc);
+    c.touching[k] = 1;
+    f = fn * n + fs;
+  } else {
+    c.hist[k].setZero();
+    c.touching[k] = 0;
+  }
+  c.ft[4 * k] = -f;
+  c.ft[4 * k + 2] = f;
+  if constexpr (Rot) {
+    const Vec3 nxf = n.cross(f);
+    c.ft[4 * k + 1] = -li * nxf;
+    c.ft[4 * k + 3] = -lj * nxf;
+  }
+}
+
 // Sphere-sphere contacts [begin, end). With Bonded, also the parallel bond of each pair that has one
 // (info.bonds, PairContacts::bond; model/parallel_bond.h): contact and bond share the pair's kinematics
 // (the contact point of the overlap and the bond centre of the gap are the same point, r_i - delta / 2
 // from i) and one output record, so a bonded pair costs one pass and the gather reads one record.
+// With info.bond_only, an intact bond carries its pair alone, and the contact of a pair whose bond failed is
+// zero at the overlap BondStore::rest (handover_pair).
 template <class Law, bool Shear, bool Slip, bool Rot, bool Bonded>
 void pair_loop(const Law& law, const ParticleStore& p, PairContacts& c, std::size_t begin, std::size_t end,
                const ContactStepInfo& info, ContactDissipation& diss) {
@@ -97,11 +143,18 @@ void pair_loop(const Law& law, const ParticleStore& p, PairContacts& c, std::siz
     const double dist2 = d.squaredNorm();
     const double rsum = r[i] + r[j];
     std::uint32_t bk = PairContacts::kNoBond;
+    double rest = 0.0;     // the contact's zero-force overlap (bond_only after a break, else 0)
+    bool carried = false;  // bond_only: the intact bond carries the pair, the contact is off
     if constexpr (Bonded) {
       bk = cbond[k];
-      if (bk != PairContacts::kNoBond && bonds.broken[bk] != kIntact) bk = PairContacts::kNoBond;
+      if (bk != PairContacts::kNoBond && bonds.broken[bk] != kIntact) {
+        if (info.bond_only) rest = bonds.rest[bk];
+        bk = PairContacts::kNoBond;
+      }
+      carried = info.bond_only && bk != PairContacts::kNoBond;
     }
-    const bool touch = dist2 < rsum * rsum;
+    const double reach = rsum - rest;
+    const bool touch = !carried && dist2 < reach * reach;
     if (!touch) {
       if (touching[k]) {
         touching[k] = 0;
@@ -130,8 +183,8 @@ void pair_loop(const Law& law, const ParticleStore& p, PairContacts& c, std::siz
     if (touch) {
       const double mstar = m[i] * m[j] / (m[i] + m[j]);
       // D = mean diameter of the pair (seed 001: Kn = pi D E / 4); R* = Ri Rj / (Ri + Rj).
-      const auto pc = law.pair(rsum, r[i] * r[j] / rsum, mstar, delta, false);
-      fj = contact_force<Law, Shear, Slip>(law, law.mu, pc, delta, n, vrel, rot, hist[k], touching[k] != 0,
+      const auto pc = law.pair(rsum, r[i] * r[j] / rsum, mstar, delta - rest, false);
+      fj = contact_force<Law, Shear, Slip>(law, law.mu, pc, delta - rest, n, vrel, rot, hist[k], touching[k] != 0,
                                            dt, info.energy, diss);
       touching[k] = 1;
     }
@@ -141,12 +194,17 @@ void pair_loop(const Law& law, const ParticleStore& p, PairContacts& c, std::siz
         const Vec3 vt = vrel - vn * n;
         const Vec3 dth = Rot ? Vec3((w[j] - w[i]) * dt) : Vec3::Zero();
         Vec3 fb, mb;
-        if (parallel_bond_step<Rot>(bonds, bk, n, vn, vt, rot, dth, dt, info.bond_inv_kappa, fb, mb)) {
+        if (parallel_bond_step<Rot>(bonds, bk, n, vn, vt, rot, dth, dt, info.bond_inv_kappa, info.bond_moment_weight,
+                                    fb, mb)) {
           fj += fb;
           if constexpr (Rot) mj = mb;
         } else {
           bonds.broken[bk] = kNewlyBroken;
           ++diss.bonds_failed;
+          if (info.bond_only) {
+            handover_pair<Law, Rot>(law, p, c, k, bonds, bk);
+            continue;
+          }
         }
       }
     }

@@ -36,7 +36,7 @@ void pair_lanes(const Law& law, const ParticleStore& p, PairContacts& c, std::si
   const double* m = p.m.data();
   const double dt = info.dt;
   const bool energy = info.energy;
-  const double inv_kappa = info.bond_inv_kappa;
+  const double inv_kappa = info.bond_inv_kappa, beta = info.bond_moment_weight;
   const std::uint32_t* __restrict ci = c.i.data();
   const std::uint32_t* __restrict cj = c.j.data();
   const std::uint32_t* __restrict cbond = c.bond.data();
@@ -50,7 +50,7 @@ void pair_lanes(const Law& law, const ParticleStore& p, PairContacts& c, std::si
     // Per-lane inputs.
     alignas(64) double dx[W], dy[W], dz[W], ri[W], rj[W], mi[W], mj[W];
     alignas(64) double vcx[W], vcy[W], vcz[W], wix[W], wiy[W], wiz[W], wjx[W], wjy[W], wjz[W];
-    alignas(64) double hx[W], hy[W], hz[W], was[W], bonded[W];
+    alignas(64) double hx[W], hy[W], hz[W], was[W], bonded[W], rest[W], carried[W];
     alignas(64) double bR[W], bkn[W], bsc[W], btc[W], bfn[W], bfx[W], bfy[W], bfz[W], bmn[W], bmx[W], bmy[W], bmz[W];
     std::uint32_t bk[W];
     for (int l = 0; l < W; ++l) {
@@ -69,9 +69,11 @@ void pair_lanes(const Law& law, const ParticleStore& p, PairContacts& c, std::si
         hx[l] = hist[k].x(); hy[l] = hist[k].y(); hz[l] = hist[k].z();
         was[l] = touching[k] ? 1.0 : 0.0;
         bk[l] = PairContacts::kNoBond;
+        rest[l] = 0.0;
         if constexpr (Bonded) {
           const std::uint32_t b = cbond[k];
           if (b != PairContacts::kNoBond && bonds.broken[b] == kIntact) bk[l] = b;
+          else if (b != PairContacts::kNoBond && info.bond_only) rest[l] = bonds.rest[b];
         }
       } else {  // padding: far apart, no bond
         dx[l] = 1.0; dy[l] = 0.0; dz[l] = 0.0;
@@ -81,9 +83,11 @@ void pair_lanes(const Law& law, const ParticleStore& p, PairContacts& c, std::si
         hx[l] = hy[l] = hz[l] = 0.0;
         was[l] = 0.0;
         bk[l] = PairContacts::kNoBond;
+        rest[l] = 0.0;
       }
       if constexpr (!Rot) { wix[l] = wiy[l] = wiz[l] = wjx[l] = wjy[l] = wjz[l] = 0.0; }
       bonded[l] = bk[l] != PairContacts::kNoBond ? 1.0 : 0.0;
+      carried[l] = info.bond_only && bk[l] != PairContacts::kNoBond ? 1.0 : 0.0;
       if (bk[l] != PairContacts::kNoBond) {
         const std::uint32_t b = bk[l];
         bR[l] = bonds.radius[b]; bkn[l] = bonds.kn[b]; bsc[l] = bonds.sigma_c[b]; btc[l] = bonds.tau_c[b];
@@ -105,7 +109,8 @@ void pair_lanes(const Law& law, const ParticleStore& p, PairContacts& c, std::si
     for (int l = 0; l < W; ++l) {
       const double dist2 = dx[l] * dx[l] + dy[l] * dy[l] + dz[l] * dz[l];
       const double rsum = ri[l] + rj[l];
-      const bool touch = dist2 < rsum * rsum;
+      const double reach = rsum - rest[l];
+      const bool touch = carried[l] == 0.0 && dist2 < reach * reach;
       const double dist = std::sqrt(dist2);
       const double inv_dist = 1.0 / dist;
       const double nx = dx[l] * inv_dist, ny = dy[l] * inv_dist, nz = dz[l] * inv_dist;
@@ -141,8 +146,8 @@ void pair_lanes(const Law& law, const ParticleStore& p, PairContacts& c, std::si
 
       // Contact (contact_force), kept only where the pair touches.
       const double mstar = mi[l] * mj[l] / (mi[l] + mj[l]);
-      const auto pc = law.pair(rsum, ri[l] * rj[l] / rsum, mstar, delta, false);
-      const double fe = law.normal_force(pc, delta);
+      const auto pc = law.pair(rsum, ri[l] * rj[l] / rsum, mstar, delta - rest[l], false);
+      const double fe = law.normal_force(pc, delta - rest[l]);
       const double fnc = fe - pc.cn * vn;
       double cfx = fnc * nx, cfy = fnc * ny, cfz = fnc * nz;
       double dn = pc.cn * vn * vn * dt, ds = 0.0, df = 0.0;
@@ -203,8 +208,8 @@ void pair_lanes(const Law& law, const ParticleStore& p, PairContacts& c, std::si
           mn -= (2.0 * I * knbar * inv_kappa) * dthn;
           const double kI = knbar * I;
           m0 -= kI * (tx - dthn * nx); m1 -= kI * (ty - dthn * ny); m2 -= kI * (tz - dthn * nz);
-          T -= 2.0 * std::abs(mn);
-          fails = S <= 0.0 || 16.0 * (m0 * m0 + m1 * m1 + m2 * m2) >= S * S * R2;
+          T -= (2.0 * beta) * std::abs(mn);
+          fails = S <= 0.0 || (16.0 * beta * beta) * (m0 * m0 + m1 * m1 + m2 * m2) >= S * S * R2;
         } else {
           fails = S <= 0.0;
         }
@@ -251,6 +256,7 @@ void pair_lanes(const Law& law, const ParticleStore& p, PairContacts& c, std::si
           if (o_fail[l] != 0.0) {
             bonds.broken[b] = kNewlyBroken;
             ++diss.bonds_failed;
+            if (info.bond_only) handover_pair<Law, Rot>(law, p, c, k, bonds, b);
           }
         }
       }

@@ -23,6 +23,10 @@ struct ContactStepInfo {
   // null: the bonds have their own pass (BondLaw::compute) or there are none.
   BondStore* bonds = nullptr;
   double bond_inv_kappa = 1.0;  // ks-bar / kn-bar of the parallel bonds
+  double bond_moment_weight = 1.0;  // beta-bar of the strength check (theory.md eq. 8)
+  // PairStiffness::BondOnly (theory.md eqs. 6-7): an intact bond carries its pair alone (no contact force), a
+  // bond that fails hands its force over to the pair's contact, whose zero-force overlap is then BondStore::rest.
+  bool bond_only = false;
   bool lanes = true;            // the block (SIMD) kernel where the law has one (model/contact_lanes.h)
 };
 

@@ -14,13 +14,14 @@ struct LinearLaw {
     double kn, ks, cn, cs;
   };
   double kn_per_diameter;  // pi E / 4: Kn = pi D E / 4 (seed 001), D = the pair's mean diameter
+  double wall_kn;          // N/m, Kn of a sphere-wall contact; 0: the sphere's own (D = its diameter)
   double ks_ratio;         // Ks / Kn (seed 001: 0.2)
   double mu, zeta;
   bool shear_damping;
   double cs_over_cn;       // sqrt(Ks / Kn) with shear damping, else 0
 
-  Pair pair(double D, double /*rstar*/, double mstar, double /*delta*/, bool /*wall*/) const {
-    const double kn = kn_per_diameter * D;
+  Pair pair(double D, double /*rstar*/, double mstar, double /*delta*/, bool wall) const {
+    const double kn = wall && wall_kn > 0.0 ? wall_kn : kn_per_diameter * D;  // theory.md eq. 9
     const double ks = ks_ratio * kn;
     // Critical damping 2 sqrt(m* k) times the damping ratio (from the restitution coefficient);
     // Cs = 2 zeta sqrt(m* Ks) = Cn sqrt(Ks / Kn).
@@ -57,7 +58,8 @@ class LinearContact final : public kernel::KernelContactLaw<LinearLaw> {
 }  // namespace
 
 std::unique_ptr<ContactLaw> make_linear_contact(const ContactParams& c) {
-  const LinearLaw law{M_PI * c.youngs_modulus / 4.0, c.stiffness_ratio, c.friction, c.zeta(), c.shear_damping,
+  const LinearLaw law{M_PI * c.youngs_modulus / 4.0, c.wall_stiffness, c.stiffness_ratio, c.friction, c.zeta(),
+                      c.shear_damping,
                       c.shear_damping ? std::sqrt(c.stiffness_ratio) : 0.0};
   return std::make_unique<LinearContact>(law);
 }

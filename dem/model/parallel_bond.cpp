@@ -23,8 +23,11 @@ class ParallelBond final : public BondLaw {
     b.area[k] = M_PI * R * R;                    // A = pi R^2
     b.inertia[k] = 0.25 * M_PI * R * R * R * R;  // I = pi R^4 / 4
     b.polar[k] = 0.5 * M_PI * R * R * R * R;     // J = pi R^4 / 2
-    b.kn[k] = params_.youngs_modulus / (ra + rb);  // kn-bar = E-bar / (RA + RB)  (PC04 eq. 20)
-    b.ks[k] = b.kn[k] / params_.stiffness_ratio;   // ks-bar = kn-bar / kappa-bar
+    if (params_.pair_stiffness == PairStiffness::BondOnly)
+      b.kn[k] = params_.pair_kn_per_diameter * (ra + rb) / b.area[k];  // kn-bar A = Kn = pi D E / 4 (theory.md eq. 6)
+    else
+      b.kn[k] = params_.youngs_modulus / (ra + rb);  // kn-bar = E-bar / (RA + RB)  (PC04 eq. 20)
+    b.ks[k] = b.kn[k] / params_.stiffness_ratio;     // ks-bar = kn-bar / kappa-bar
   }
 
   std::size_t compute(const ParticleStore& p, BondStore& b, std::size_t begin, std::size_t end,
@@ -42,13 +45,13 @@ class ParallelBond final : public BondLaw {
     return 0.5 * (b.fn[k] * b.fn[k] / kna + b.fs[k].squaredNorm() / ksa + b.mn[k] * b.mn[k] / (b.ks[k] * b.polar[k]) +
                   b.ms[k].squaredNorm() / (b.kn[k] * b.inertia[k]));
   }
-  // seed 000 eq. 1: sigma_max = -Fn / A + |Ms| R / I (tension positive).
+  // theory.md eq. 8 (seed 000 eq. 1 at beta = 1): sigma_max = -Fn / A + beta |Ms| R / I (tension positive).
   double sigma_max(const BondStore& b, std::size_t k) const override {
-    return -b.fn[k] / b.area[k] + b.ms[k].norm() * b.radius[k] / b.inertia[k];
+    return -b.fn[k] / b.area[k] + params_.moment_weight * b.ms[k].norm() * b.radius[k] / b.inertia[k];
   }
-  // seed 000 eq. 2: tau_max = |Fs| / A + |Mn| R / J.
+  // theory.md eq. 8 (seed 000 eq. 2 at beta = 1): tau_max = |Fs| / A + beta |Mn| R / J.
   double tau_max(const BondStore& b, std::size_t k) const override {
-    return b.fs[k].norm() / b.area[k] + std::abs(b.mn[k]) * b.radius[k] / b.polar[k];
+    return b.fs[k].norm() / b.area[k] + params_.moment_weight * std::abs(b.mn[k]) * b.radius[k] / b.polar[k];
   }
 
  private:
@@ -87,7 +90,7 @@ class ParallelBond final : public BondLaw {
       const Vec3 vt = vrel - vn * n;
       const FrameRotation rot(n.cross(vc) * (dt * inv_dist), n, phi);
       Vec3 fb, mb;
-      if (!kernel::parallel_bond_step<Rot>(bv, k, n, vn, vt, rot, dth, dt, inv_kappa, fb, mb)) {
+      if (!kernel::parallel_bond_step<Rot>(bv, k, n, vn, vt, rot, dth, dt, inv_kappa, params_.moment_weight, fb, mb)) {
         bv.broken[k] = kNewlyBroken;
         for (int q = 0; q < 4; ++q) out[4 * k + q].setZero();
         ++failed;

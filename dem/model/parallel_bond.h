@@ -25,18 +25,20 @@ namespace kernel {
 // data pointers after each one.
 struct BondView {
   const double *radius = nullptr, *kn = nullptr, *sigma_c = nullptr, *tau_c = nullptr;
-  double *fn = nullptr, *mn = nullptr;
+  double *fn = nullptr, *mn = nullptr, *rest = nullptr;
   Vec3 *fs = nullptr, *ms = nullptr;
   std::uint8_t* broken = nullptr;
   BondView() = default;  // no bonds
   explicit BondView(BondStore& b)
       : radius(b.radius.data()), kn(b.kn.data()), sigma_c(b.sigma_c.data()), tau_c(b.tau_c.data()),
-        fn(b.fn.data()), mn(b.mn.data()), fs(b.fs.data()), ms(b.ms.data()), broken(b.broken.data()) {}
+        fn(b.fn.data()), mn(b.mn.data()), rest(b.rest.data()), fs(b.fs.data()), ms(b.ms.data()),
+        broken(b.broken.data()) {}
 };
 
 // Bond k of b for one step, given the pair's kinematics: n the unit normal from a to b, vn and vt the
 // normal and tangential parts of the velocity of b relative to a at the bond centre, rot the frame's
-// rotation this step, dth = (w_b - w_a) dt (used only with Rot). inv_kappa = 1 / (kn-bar / ks-bar).
+// rotation this step, dth = (w_b - w_a) dt (used only with Rot). inv_kappa = 1 / (kn-bar / ks-bar); beta the
+// moment weight of the strength check (theory.md eq. 8; 1: seed 000 eqs. 1-2, 0: force only).
 // Updates the bond's forces and moments; returns false if the bond fails this step (its state is left
 // as it was at failure, for the break event), else sets fb (force on b) and mb (moment on b).
 // Only R-bar and kn-bar are read per bond (memory traffic dominates): A = pi R^2, I = pi R^4 / 4,
@@ -44,7 +46,8 @@ struct BondView {
 template <bool Rot>
 [[gnu::always_inline]] inline bool parallel_bond_step(const BondView& b, std::size_t k, const Vec3& n, double vn,
                                                       const Vec3& vt, const FrameRotation& rot, const Vec3& dth,
-                                                      double dt, double inv_kappa, Vec3& fb, Vec3& mb) {
+                                                      double dt, double inv_kappa, double beta, Vec3& fb,
+                                                      Vec3& mb) {
   const double R = b.radius[k], R2 = R * R;
   const double A = M_PI * R2;
   const double knbar = b.kn[k];
@@ -56,9 +59,10 @@ template <bool Rot>
   fn -= kna * vn * dt;
   rot.apply(fs);
   fs -= (ksa * dt) * vt;
-  // Failure (seed 000 eq. 1, 2) without divisions or square roots, multiplying by A (and R):
-  //   sigma_max >= sigma_c  <=>  4 |Ms| / R >= sigma_c A + Fn  (R A / I = 4 / R),
-  //   tau_max >= tau_c      <=>  |Fs| R >= tau_c A R - 2 |Mn|  (R A / J = 2 / R).
+  // Failure (theory.md eq. 8; seed 000 eq. 1, 2 at beta = 1) without divisions or square roots, multiplying
+  // by A (and R):
+  //   sigma_max >= sigma_c  <=>  4 beta |Ms| / R >= sigma_c A + Fn  (R A / I = 4 / R),
+  //   tau_max >= tau_c      <=>  |Fs| R >= tau_c A R - 2 beta |Mn|  (R A / J = 2 / R).
   const double S = b.sigma_c[k] * A + fn;
   double T = b.tau_c[k] * A * R;
   bool fails;
@@ -71,8 +75,8 @@ template <bool Rot>
     rot.apply(ms);
     mn -= (2.0 * I * knbar * inv_kappa) * dthn;  // ks J = ks 2 I
     ms -= (knbar * I) * (dth - dthn * n);
-    T -= 2.0 * std::abs(mn);
-    fails = S <= 0.0 || 16.0 * ms.squaredNorm() >= S * S * R2;
+    T -= (2.0 * beta) * std::abs(mn);
+    fails = S <= 0.0 || (16.0 * beta * beta) * ms.squaredNorm() >= S * S * R2;
     if (!fails) mb = mn * n + ms;
   } else {
     fails = S <= 0.0;

@@ -32,6 +32,9 @@ SimulationParams RandomDensePackingParams::default_engine() {
   p.contact.friction = 0.5;  // the stabilisation's; the compaction runs at compaction_friction
   p.integration.rotation = true;
   p.integration.local_damping = 0.7;
+  // Forces only, as the genesis of docs/theory.md (eqs. 1-5) was built and measured: the stabilisation ends on
+  // the unbalanced-force ratio, which the spins' damping does not enter.
+  p.integration.rotational_damping = false;
   p.integration.adapt_dt = true;
   // 0.9 of the critical step, which includes the dashpot factor (0.48 at e = 0.015; validation/stability
   // runs 0.9 x critical stably).

@@ -83,6 +83,25 @@ void expect_identical(const Snapshot& a, const Snapshot& b, const std::map<std::
 
 constexpr int kSteps = 1200;
 
+// Renumbered: new id = 5000 - old id, particles stored in reverse order, bonds reversed and flipped.
+Specimen renumbered(const Specimen& s, std::map<std::uint32_t, std::uint32_t>& idmap) {
+  Specimen r = s;
+  const std::size_t n = s.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    r.id[k] = 5000 - s.id[n - 1 - k];
+    r.position[k] = s.position[n - 1 - k];
+    r.radius[k] = s.radius[n - 1 - k];
+    idmap[s.id[n - 1 - k]] = r.id[k];
+  }
+  std::reverse(r.bonds.begin(), r.bonds.end());
+  for (auto& b : r.bonds) {
+    const std::uint32_t a = idmap.at(b.a), c = idmap.at(b.b);
+    b.a = c;
+    b.b = a;
+  }
+  return r;
+}
+
 TEST(EngineDeterminism, OneAndTwoThreadsBitwiseIdentical) {
   const auto s = test_specimen();
   Snapshot snaps[2];
@@ -98,22 +117,8 @@ TEST(EngineDeterminism, OneAndTwoThreadsBitwiseIdentical) {
 
 TEST(EngineDeterminism, RenumberedSpecimenBitwiseIdentical) {
   const auto s = test_specimen();
-  // Renumber: new id = 5000 - old id, particles stored in reverse order, bonds reversed and flipped.
-  Specimen r = s;
   std::map<std::uint32_t, std::uint32_t> idmap;
-  const std::size_t n = s.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    r.id[k] = 5000 - s.id[n - 1 - k];
-    r.position[k] = s.position[n - 1 - k];
-    r.radius[k] = s.radius[n - 1 - k];
-    idmap[s.id[n - 1 - k]] = r.id[k];
-  }
-  std::reverse(r.bonds.begin(), r.bonds.end());
-  for (auto& b : r.bonds) {
-    const std::uint32_t a = idmap.at(b.a), c = idmap.at(b.b);
-    b.a = c;
-    b.b = a;
-  }
+  const Specimen r = renumbered(s, idmap);
   Simulation a(s, test_params(2)), b(r, test_params(2));
   add_platens(a, s);
   add_platens(b, r);
@@ -274,6 +279,63 @@ TEST(EngineCheckpoint, RestoredRunContinuesBitwise) {
   other.radius[0] *= 0.99;
   Simulation c(other, test_params(1));
   EXPECT_THROW(c.restore_state(blob), std::runtime_error);
+}
+
+// The bond-only reading with a partial moment weight (theory.md eqs. 6-8; model/contact_kernel.h handover_pair):
+// the same invariants as the parallel reading. Bitwise on one and two threads, after renumbering and through a
+// checkpoint; the block kernel agrees with the scalar one to rounding (the handover is one function for both).
+SimulationParams bond_only_params(int threads) {
+  SimulationParams p = test_params(threads);
+  p.bond.pair_stiffness = PairStiffness::BondOnly;
+  p.bond.moment_weight = 0.5;
+  p.bond.radius_multiplier = 0.6;  // weaker bonds: breaks in both modes within kSteps
+  return p;
+}
+
+TEST(EngineBondOnly, ThreadsRenumberingAndCheckpointBitwise) {
+  const auto s = test_specimen();
+  Snapshot one, two;
+  for (int t = 1; t <= 2; ++t) {
+    Simulation sim(s, bond_only_params(t));
+    add_platens(sim, s);
+    sim.step(kSteps);
+    (t == 1 ? one : two) = snapshot(sim);
+  }
+  ASSERT_GT(one.events.size(), 0u);
+  expect_identical(one, two, nullptr);
+
+  std::map<std::uint32_t, std::uint32_t> idmap;
+  const Specimen r = renumbered(s, idmap);
+  Simulation renum(r, bond_only_params(2));
+  add_platens(renum, r);
+  renum.step(kSteps);
+  expect_identical(two, snapshot(renum), &idmap);
+
+  Simulation a(s, bond_only_params(2));
+  add_platens(a, s);
+  a.step(kSteps / 2);
+  const auto blob = a.save_state();
+  Simulation b(s, bond_only_params(1));
+  add_platens(b, s);
+  b.restore_state(blob);
+  b.step(kSteps - kSteps / 2);
+  expect_identical(two, snapshot(b), nullptr);
+}
+
+TEST(EngineBondOnly, BlockKernelAgreesWithTheScalarOne) {
+  const auto s = test_specimen();
+  Snapshot snaps[2];
+  for (const bool lanes : {true, false}) {
+    SimulationParams p = bond_only_params(1);
+    p.integration.simd_pairs = lanes;
+    Simulation sim(s, p);
+    add_platens(sim, s);
+    sim.step(kSteps);
+    snaps[lanes ? 0 : 1] = snapshot(sim);
+  }
+  ASSERT_GT(snaps[1].events.size(), 0u);
+  expect_same_to_rounding(snaps[0], snaps[1], s.radius[0]);
+  EXPECT_NEAR(snaps[0].energy.friction, snaps[1].energy.friction, 1e-6 * std::abs(snaps[1].energy.friction) + 1e-30);
 }
 
 }  // namespace
