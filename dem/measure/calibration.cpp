@@ -1,65 +1,317 @@
 #include "measure/calibration.h"
 
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_multimin.h>
 #include <gsl/gsl_vector.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <memory>
 #include <stdexcept>
 
 namespace rockdem::measure {
 
-double calibration_misfit(const MacroProperties& m, const CalibrationTargets& t) {
-  if (!m.ok || !(m.youngs_modulus > 0) || !(m.ucs > 0) || !std::isfinite(m.youngs_modulus) || !std::isfinite(m.ucs))
-    return 1e3;
-  const double a = std::log(m.youngs_modulus / t.youngs_modulus);
-  const double b = std::log(m.ucs / t.ucs);
-  return a * a + b * b;
+// ---------------------------------------------------------------------------------------------- quantities
+
+const std::vector<MacroQuantityInfo>& macro_quantities() {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  static const std::vector<MacroQuantityInfo> table{
+      {MacroQuantity::youngs_modulus, "E", "youngs_modulus_Pa", true, 0.02, 0.0, kInf},
+      {MacroQuantity::poisson_ratio, "nu", "poisson_ratio", false, 0.01, -1.0, 0.5},
+      {MacroQuantity::ucs, "UCS", "ucs_Pa", true, 0.02, 0.0, kInf},
+      {MacroQuantity::tensile_share, "tensile_share", "tensile_fraction", false, 0.02, 0.0, 1.0},
+  };
+  return table;
+}
+
+const MacroQuantityInfo& macro_quantity_info(MacroQuantity q) {
+  for (const auto& i : macro_quantities())
+    if (i.quantity == q) return i;
+  throw std::logic_error("macro_quantity_info: quantity missing from the table");
+}
+
+double MacroProperties::get(MacroQuantity q) const {
+  switch (q) {
+    case MacroQuantity::youngs_modulus: return youngs_modulus;
+    case MacroQuantity::poisson_ratio: return poisson_ratio;
+    case MacroQuantity::ucs: return ucs;
+    case MacroQuantity::tensile_share: return tensile_share;
+  }
+  return kNotMeasured;
+}
+
+// ---------------------------------------------------------------------------------------------- parsing
+
+namespace {
+
+bool parse_number(std::string_view text, double& out) {
+  const std::string s(text);
+  if (s.empty()) return false;
+  std::size_t used = 0;
+  try {
+    out = std::stod(s, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return used == s.size() && std::isfinite(out);
+}
+
+std::vector<std::string_view> split(std::string_view text, char sep) {
+  std::vector<std::string_view> parts;
+  std::size_t pos = 0;
+  for (;;) {
+    const auto at = text.find(sep, pos);
+    parts.push_back(text.substr(pos, at == std::string_view::npos ? std::string_view::npos : at - pos));
+    if (at == std::string_view::npos) return parts;
+    pos = at + 1;
+  }
+}
+
+bool iequal(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+std::string available_targets() {
+  std::string s;
+  for (const auto& i : macro_quantities()) s += (s.empty() ? "" : ", ") + std::string(i.name);
+  return s;
+}
+
+// Empty when the target's value and tolerance are admissible, else what is wrong.
+std::string target_problem(const CalibrationTarget& t) {
+  const auto& i = macro_quantity_info(t.quantity);
+  if (!std::isfinite(t.value) || !(t.value > i.lower) || !(t.value < i.upper)) {
+    if (std::isinf(i.upper)) return fmt::format("{} must be positive (given {:g})", i.name, t.value);
+    return fmt::format("{} must lie in ({:g}, {:g}) (given {:g})", i.name, i.lower, i.upper, t.value);
+  }
+  if (!std::isfinite(t.tolerance) || t.tolerance < 0)
+    return fmt::format("the tolerance of {} must be positive (given {:g})", i.name, t.tolerance);
+  return {};
+}
+
+// Empty when the parameter is admissible, else what is wrong.
+std::string parameter_problem(const CalibrationParameter& p) {
+  const bool finite = std::isfinite(p.initial) && std::isfinite(p.lower) && std::isfinite(p.upper);
+  const bool ordered = p.lower <= p.initial && p.initial <= p.upper;
+  if (p.key.empty()) return "a parameter has an empty key";
+  if (p.linear && !(finite && ordered))
+    return fmt::format("parameter '{}' needs lower <= initial <= upper (given initial {:g}, lower {:g}, upper {:g})", p.key,
+                       p.initial, p.lower, p.upper);
+  if (!p.linear && !(finite && ordered && p.lower > 0))
+    return fmt::format("parameter '{}' needs 0 < lower <= initial <= upper (given initial {:g}, lower {:g}, upper {:g}); "
+                       "for a range that includes 0, search it in linear space (':linear')",
+                       p.key, p.initial, p.lower, p.upper);
+  return {};
+}
+
+}  // namespace
+
+void validate_targets(const CalibrationTargets& targets) {
+  if (targets.list.empty()) throw std::invalid_argument("calibrate: no targets (give at least one of " + available_targets() + ")");
+  for (std::size_t a = 0; a < targets.list.size(); ++a) {
+    if (const auto problem = target_problem(targets.list[a]); !problem.empty())
+      throw std::invalid_argument("calibrate: target " + problem);
+    for (std::size_t b = 0; b < a; ++b)
+      if (targets.list[a].quantity == targets.list[b].quantity)
+        throw std::invalid_argument(fmt::format("calibrate: target {} is given twice",
+                                                macro_quantity_info(targets.list[a].quantity).name));
+  }
+}
+
+CalibrationTarget parse_target(std::string_view text) {
+  const auto bad = [&](const std::string& why) {
+    return std::invalid_argument(fmt::format("--target '{}': {}", text, why));
+  };
+  const auto eq = text.find('=');
+  if (eq == std::string_view::npos || eq == 0) throw bad("expected name=value[:tolerance], name one of " + available_targets());
+  const std::string_view name = text.substr(0, eq);
+  CalibrationTarget t;
+  const MacroQuantityInfo* info = nullptr;
+  for (const auto& i : macro_quantities())
+    if (iequal(name, i.name)) info = &i;
+  if (info == nullptr) throw bad(fmt::format("unknown target '{}' (available: {})", name, available_targets()));
+  t.quantity = info->quantity;
+  const auto parts = split(text.substr(eq + 1), ':');
+  if (parts.size() > 2) throw bad("expected name=value[:tolerance]");
+  if (!parse_number(parts[0], t.value)) throw bad(fmt::format("'{}' is not a number", parts[0]));
+  if (parts.size() == 2) {
+    if (!parse_number(parts[1], t.tolerance)) throw bad(fmt::format("tolerance '{}' is not a number", parts[1]));
+    if (!(t.tolerance > 0)) throw bad(fmt::format("the tolerance must be positive (given {:g})", t.tolerance));
+  }
+  if (const auto problem = target_problem(t); !problem.empty()) throw bad(problem);
+  return t;
+}
+
+CalibrationParameter parse_parameter(std::string_view text) {
+  const auto bad = [&](const std::string& why) {
+    return std::invalid_argument(fmt::format("--params '{}': {}", text, why));
+  };
+  const auto eq = text.find('=');
+  if (eq == std::string_view::npos || eq == 0) throw bad("expected key=initial[:lower:upper][:linear]");
+  CalibrationParameter p;
+  p.key = std::string(text.substr(0, eq));
+  auto parts = split(text.substr(eq + 1), ':');
+  if (parts.size() > 1 && (iequal(parts.back(), "linear") || iequal(parts.back(), "ln"))) {
+    p.linear = iequal(parts.back(), "linear");
+    parts.pop_back();
+  }
+  if (parts.size() != 1 && parts.size() != 3) throw bad("expected key=initial[:lower:upper][:linear]");
+  std::vector<double> v(parts.size());
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    if (!parse_number(parts[i], v[i])) throw bad(fmt::format("'{}' is not a number", parts[i]));
+  p.initial = v[0];
+  if (v.size() == 3) {
+    p.lower = v[1];
+    p.upper = v[2];
+  } else if (p.linear) {
+    throw bad("a linear parameter needs its bounds: key=initial:lower:upper:linear");
+  } else {
+    if (!(p.initial > 0)) throw bad("the initial value of an ln-space parameter must be positive");
+    p.lower = p.initial / 10.0;
+    p.upper = p.initial * 10.0;
+  }
+  if (const auto problem = parameter_problem(p); !problem.empty()) throw bad(problem);
+  return p;
+}
+
+// ---------------------------------------------------------------------------------------------- misfit
+
+CalibrationTargets resolve_targets(const CalibrationTargets& targets, const CalibrationSettings& settings) {
+  CalibrationTargets r = targets;
+  for (auto& t : r.list) {
+    const auto& i = macro_quantity_info(t.quantity);
+    if (t.tolerance == 0.0) t.tolerance = i.relative ? settings.tolerance : i.default_tolerance;
+  }
+  return r;
 }
 
 namespace {
 
-struct Context {
-  const std::vector<CalibrationParameter>* params;
-  const CalibrationTargets* targets;
-  const MacroModel* model;
-  CalibrationResult* result;
-  int max_evaluations;
-  double tolerance;
-  bool done = false;  // tolerance reached: later calls return the best misfit without running the model
+double tolerance_of(const CalibrationTarget& t) {
+  return t.tolerance > 0 ? t.tolerance : macro_quantity_info(t.quantity).default_tolerance;
+}
+
+}  // namespace
+
+std::vector<double> calibration_errors(const MacroProperties& m, const CalibrationTargets& t) {
+  std::vector<double> e;
+  for (const auto& target : t.list) {
+    const double v = m.get(target.quantity);
+    const bool relative = macro_quantity_info(target.quantity).relative;
+    if (!m.ok || !std::isfinite(v) || (relative && !(v > 0)))
+      e.push_back(MacroProperties::kNotMeasured);
+    else
+      e.push_back(relative ? std::log(v / target.value) : v - target.value);
+  }
+  return e;
+}
+
+double calibration_misfit(const MacroProperties& m, const CalibrationTargets& t) {
+  const auto e = calibration_errors(m, t);
+  double f = 0.0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    if (!std::isfinite(e[i])) return kFailedMisfit;
+    const double s = e[i] / tolerance_of(t.list[i]);
+    f += s * s;
+  }
+  return f;
+}
+
+bool calibration_targets_met(const MacroProperties& m, const CalibrationTargets& t) {
+  const auto e = calibration_errors(m, t);
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    if (!std::isfinite(e[i])) return false;
+    const auto& target = t.list[i];
+    // The tolerance is on the relative error |value/target − 1| (= e^e − 1), not on its ln.
+    const double err = macro_quantity_info(target.quantity).relative ? std::expm1(e[i]) : e[i];
+    if (!(std::abs(err) <= tolerance_of(target))) return false;
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------- search
+
+namespace {
+
+double range_of(const CalibrationParameter& p) { return p.upper > p.lower ? p.upper - p.lower : 1.0; }
+
+// Search coordinate of a value, and the (clamped) value of a coordinate.
+double to_coordinate(double v, const CalibrationParameter& p) { return p.linear ? (v - p.lower) / range_of(p) : std::log(v); }
+double to_value(double x, const CalibrationParameter& p) {
+  return std::clamp(p.linear ? p.lower + x * range_of(p) : std::exp(x), p.lower, p.upper);
+}
+
+// Runs the model, records every evaluation and keeps the best: the first that meets every target, else the one
+// of least misfit (a lower misfit does not beat a met point: a target slightly out costs less than two just in).
+class Recorder {
+ public:
+  Recorder(const CalibrationTargets& targets, const MacroModel& model, const CalibrationObserver& observer, int budget,
+           CalibrationResult& result)
+      : targets_(targets), model_(model), observer_(observer), budget_(static_cast<std::size_t>(budget)), r_(result) {}
+
+  bool budget_left() const { return r_.history.size() < budget_; }
+  double best_misfit() const { return r_.history.empty() ? kFailedMisfit : r_.best_misfit; }
+
+  const CalibrationEvaluation& evaluate(std::vector<double> values) {
+    CalibrationEvaluation e;
+    e.values = std::move(values);
+    const auto t0 = std::chrono::steady_clock::now();
+    e.result = model_(e.values);
+    e.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    e.errors = calibration_errors(e.result, targets_);
+    e.misfit = calibration_misfit(e.result, targets_);
+    e.met = calibration_targets_met(e.result, targets_);
+    const bool better = r_.history.empty() || (e.met && !r_.history[r_.best_index].met) ||
+                        (e.met == r_.history[r_.best_index].met && e.misfit < r_.best_misfit);
+    r_.history.push_back(e);
+    if (better) {
+      r_.best = e.values;
+      r_.best_result = e.result;
+      r_.best_misfit = e.misfit;
+      r_.best_index = r_.history.size() - 1;
+    }
+    if (observer_) observer_(r_.history.size() - 1, r_.history.back());
+    return r_.history.back();
+  }
+
+ private:
+  const CalibrationTargets& targets_;
+  const MacroModel& model_;
+  const CalibrationObserver& observer_;
+  std::size_t budget_;
+  CalibrationResult& r_;
 };
 
-std::vector<double> to_values(const gsl_vector* x, const std::vector<CalibrationParameter>& p) {
-  std::vector<double> v(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) v[i] = std::clamp(std::exp(gsl_vector_get(x, i)), p[i].lower, p[i].upper);
-  return v;
-}
+// ---- Nelder-Mead over the search coordinates of every parameter.
 
-bool within(const MacroProperties& m, const CalibrationTargets& t, double tol) {
-  return m.ok && std::abs(m.youngs_modulus / t.youngs_modulus - 1.0) <= tol && std::abs(m.ucs / t.ucs - 1.0) <= tol;
-}
+struct SimplexContext {
+  const std::vector<CalibrationParameter>* params;
+  Recorder* recorder;
+  bool done = false;         // every target met: later calls return the best misfit without running the model
+  std::exception_ptr error;  // an exception of the model, rethrown once GSL's C code has returned
+};
 
-double objective(const gsl_vector* x, void* data) {
-  auto& c = *static_cast<Context*>(data);
-  auto& r = *c.result;
-  if (c.done || static_cast<int>(r.history.size()) >= c.max_evaluations) return r.best_misfit;
-  CalibrationEvaluation e;
-  e.values = to_values(x, *c.params);
-  const auto t0 = std::chrono::steady_clock::now();
-  e.result = (*c.model)(e.values);
-  e.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  e.misfit = calibration_misfit(e.result, *c.targets);
-  if (r.history.empty() || e.misfit < r.best_misfit) {
-    r.best = e.values;
-    r.best_result = e.result;
-    r.best_misfit = e.misfit;
+double simplex_objective(const gsl_vector* x, void* data) {
+  auto& c = *static_cast<SimplexContext*>(data);
+  if (c.done || !c.recorder->budget_left()) return c.recorder->best_misfit();
+  std::vector<double> v(c.params->size());
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = to_value(gsl_vector_get(x, i), (*c.params)[i]);
+  try {
+    const auto& e = c.recorder->evaluate(std::move(v));
+    if (e.met) c.done = true;
+    return e.misfit;
+  } catch (...) {  // nothing may unwind through GSL
+    c.error = std::current_exception();
+    c.done = true;
+    return kFailedMisfit;
   }
-  r.history.push_back(e);
-  if (within(e.result, *c.targets, c.tolerance)) c.done = true;
-  return e.misfit;
 }
 
 struct MinimizerDeleter {
@@ -69,43 +321,226 @@ struct VectorDeleter {
   void operator()(gsl_vector* v) const { gsl_vector_free(v); }
 };
 
-}  // namespace
-
-CalibrationResult calibrate(const std::vector<CalibrationParameter>& parameters, const CalibrationTargets& targets,
-                            const MacroModel& model, const CalibrationSettings& settings) {
-  if (parameters.empty()) throw std::invalid_argument("calibrate: no parameters to calibrate");
-  if (!(targets.youngs_modulus > 0) || !(targets.ucs > 0))
-    throw std::invalid_argument("calibrate: the target E and UCS must be positive");
-  for (const auto& p : parameters)
-    if (!(p.lower > 0) || !(p.upper >= p.lower) || p.initial < p.lower || p.initial > p.upper)
-      throw std::invalid_argument("calibrate: parameter '" + p.key + "' needs 0 < lower <= initial <= upper");
-  if (settings.max_evaluations < 1) throw std::invalid_argument("calibrate: max_evaluations must be >= 1");
-
-  CalibrationResult result;
-  Context ctx{&parameters, &targets, &model, &result, settings.max_evaluations, settings.tolerance};
+std::string nelder_mead(const std::vector<CalibrationParameter>& parameters, Recorder& recorder,
+                        const CalibrationSettings& settings) {
+  SimplexContext ctx{&parameters, &recorder, false, nullptr};
   const std::size_t n = parameters.size();
   std::unique_ptr<gsl_vector, VectorDeleter> x(gsl_vector_alloc(n)), step(gsl_vector_alloc(n));
   for (std::size_t i = 0; i < n; ++i) {
-    gsl_vector_set(x.get(), i, std::log(parameters[i].initial));
+    const auto& p = parameters[i];
+    const double x0 = to_coordinate(p.initial, p);
+    gsl_vector_set(x.get(), i, x0);
     // Step towards the inside: a vertex beyond a bound would be clamped back onto it and repeat a point.
-    const bool down = parameters[i].initial * std::exp(settings.initial_step) > parameters[i].upper;
+    const bool down = x0 + settings.initial_step > to_coordinate(p.upper, p);
     gsl_vector_set(step.get(), i, down ? -settings.initial_step : settings.initial_step);
   }
-  gsl_multimin_function f{&objective, n, &ctx};
+  gsl_multimin_function f{&simplex_objective, n, &ctx};
   std::unique_ptr<gsl_multimin_fminimizer, MinimizerDeleter> s(
       gsl_multimin_fminimizer_alloc(gsl_multimin_fminimizer_nmsimplex2, n));
   gsl_multimin_fminimizer_set(s.get(), &f, x.get(), step.get());  // evaluates the n + 1 vertices
-  result.stop_reason = "max_evaluations";
-  while (!ctx.done && static_cast<int>(result.history.size()) < settings.max_evaluations) {
+  std::string reason = "max_evaluations";
+  while (!ctx.done && recorder.budget_left()) {
     if (gsl_multimin_fminimizer_iterate(s.get()) != GSL_SUCCESS) break;
     if (gsl_multimin_test_size(gsl_multimin_fminimizer_size(s.get()), settings.simplex_tolerance) == GSL_SUCCESS) {
-      result.stop_reason = "simplex";
+      reason = "simplex";
       break;
     }
   }
-  if (ctx.done) result.stop_reason = "tolerance";
-  result.converged = within(result.best_result, targets, settings.tolerance);
+  if (ctx.error) std::rethrow_exception(ctx.error);
+  return ctx.done ? "tolerance" : reason;
+}
+
+// ---- One parameter, one target: secant search for a sign change, then Illinois regula falsi.
+
+std::string secant(const CalibrationParameter& p, Recorder& recorder, const CalibrationSettings& settings) {
+  struct Point {
+    double x, e;  // search coordinate, signed error
+  };
+  enum class Outcome { met, failed, measured };
+  const auto run = [&](double x, double& e) {
+    const auto& ev = recorder.evaluate({to_value(x, p)});
+    if (ev.met) return Outcome::met;
+    if (ev.misfit >= kFailedMisfit) return Outcome::failed;
+    e = ev.errors[0];
+    return Outcome::measured;
+  };
+  const double lo = to_coordinate(p.lower, p), hi = to_coordinate(p.upper, p), h = settings.initial_step;
+  const double x0 = to_coordinate(p.initial, p);
+  double e0 = 0.0;
+  switch (run(x0, e0)) {
+    case Outcome::met: return "tolerance";
+    case Outcome::failed: return "failed_evaluation";
+    case Outcome::measured: break;
+  }
+
+  // 1. Bracket: `near` has the smaller |e| of the last two points, `far` the other; with a monotonic response the
+  //    root lies beyond `near`, away from `far`. A failed run limits the search (fail_lo, fail_hi: exclusive).
+  Point near{x0, e0};
+  Point far{x0, e0};
+  bool have_far = false;
+  double fail_lo = -std::numeric_limits<double>::infinity(), fail_hi = std::numeric_limits<double>::infinity();
+  Point other{0.0, 0.0};  // the point across the sign change from `near`
+  for (;;) {
+    if (!recorder.budget_left()) return "max_evaluations";
+    double dir = 1.0, dist = h;
+    if (!have_far) {  // first step: up, unless that leaves the bounds and down does not (or has more room)
+      if (x0 + h > hi && (x0 - h >= lo || x0 - lo > hi - x0)) dir = -1.0;
+    } else {
+      dir = near.x > far.x ? 1.0 : -1.0;
+      const double gap = std::abs(near.x - far.x), de = std::abs(far.e) - std::abs(near.e);
+      dist = de > 0 ? std::min(std::abs(near.e) * gap / de, 4.0 * gap) : 2.0 * gap;  // secant root, growth <= 4x
+    }
+    double x = std::clamp(near.x + dir * dist, lo, hi);
+    if (x == near.x) return "not_bracketed_within_bounds";
+    if (x >= fail_hi) x = 0.5 * (near.x + fail_hi);
+    if (x <= fail_lo) x = 0.5 * (near.x + fail_lo);
+    double e = 0.0;
+    const Outcome o = run(x, e);
+    if (o == Outcome::met) return "tolerance";
+    if (o == Outcome::failed) {
+      (x > near.x ? fail_hi : fail_lo) = x;
+      if (std::abs(x - near.x) < settings.simplex_tolerance) return "failed_evaluation";
+      continue;
+    }
+    if (std::signbit(e) != std::signbit(near.e)) {
+      other = {x, e};
+      break;
+    }
+    if (std::abs(e) <= std::abs(near.e)) {
+      far = near;
+      near = {x, e};
+    } else {
+      far = {x, e};
+    }
+    have_far = true;
+  }
+
+  // 2. Illinois: false position on [a, b]; when the same end is kept twice, halve its error (Dowell & Jarratt 1971).
+  double a = near.x, ea = near.e, b = other.x, eb = other.e;
+  int side = 0;
+  for (;;) {
+    if (std::abs(b - a) < settings.simplex_tolerance) return "bracket";
+    if (!recorder.budget_left()) return "max_evaluations";
+    double c = (a * eb - b * ea) / (eb - ea);
+    if (!(c > std::min(a, b) && c < std::max(a, b))) c = 0.5 * (a + b);  // round-off at a tiny bracket
+    double ec = 0.0;
+    switch (run(c, ec)) {
+      case Outcome::met: return "tolerance";
+      case Outcome::failed: return "failed_evaluation";
+      case Outcome::measured: break;
+    }
+    if (std::signbit(ec) == std::signbit(eb)) {
+      b = c;
+      eb = ec;
+      if (side == -1) ea *= 0.5;
+      side = -1;
+    } else {
+      a = c;
+      ea = ec;
+      if (side == +1) eb *= 0.5;
+      side = +1;
+    }
+  }
+}
+
+}  // namespace
+
+CalibrationResult calibrate(const std::vector<CalibrationParameter>& parameters, const CalibrationTargets& targets,
+                            const MacroModel& model, const CalibrationSettings& settings,
+                            const CalibrationObserver& observer) {
+  if (parameters.empty()) throw std::invalid_argument("calibrate: no parameters to calibrate");
+  for (const auto& p : parameters)
+    if (const auto problem = parameter_problem(p); !problem.empty()) throw std::invalid_argument("calibrate: " + problem);
+  validate_targets(targets);
+  if (settings.max_evaluations < 1) throw std::invalid_argument("calibrate: max_evaluations must be >= 1");
+  if (!(settings.tolerance > 0) || !std::isfinite(settings.tolerance))
+    throw std::invalid_argument("calibrate: the tolerance must be positive");
+  if (!(settings.initial_step > 0) || !(settings.simplex_tolerance > 0))
+    throw std::invalid_argument("calibrate: the initial step and the simplex tolerance must be positive");
+  const bool one_d = parameters.size() == 1 && targets.list.size() == 1;
+  if (settings.method == CalibrationMethod::secant && !one_d)
+    throw std::invalid_argument(fmt::format("calibrate: the secant method needs one parameter and one target (given {} and {})",
+                                            parameters.size(), targets.list.size()));
+  const bool use_secant = settings.method == CalibrationMethod::secant ||
+                          (settings.method == CalibrationMethod::automatic && one_d);
+
+  CalibrationResult result;
+  result.targets = resolve_targets(targets, settings);
+  result.method = use_secant ? "secant" : "nelder_mead";
+  Recorder recorder(result.targets, model, observer, settings.max_evaluations, result);
+  result.stop_reason = use_secant ? secant(parameters.front(), recorder, settings) : nelder_mead(parameters, recorder, settings);
+  result.converged = !result.history.empty() && result.history[result.best_index].met;
   return result;
+}
+
+// ---------------------------------------------------------------------------------------------- record
+
+std::vector<std::string> calibration_overrides(const std::vector<CalibrationParameter>& parameters, const std::vector<double>& values) {
+  std::vector<std::string> o;
+  for (std::size_t i = 0; i < parameters.size() && i < values.size(); ++i)
+    o.push_back(fmt::format("{}={:.6g}", parameters[i].key, values[i]));
+  return o;
+}
+
+namespace {
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+// All four quantities under their summary keys, whether targeted or not.
+void add_measured(nlohmann::json& j, const MacroProperties& m) {
+  for (const auto& i : macro_quantities()) j[i.summary_key] = number_or_null(m.get(i.quantity));
+}
+
+}  // namespace
+
+nlohmann::json calibration_record(const std::vector<CalibrationParameter>& parameters, const CalibrationSettings& settings,
+                                  const CalibrationResult& r) {
+  using nlohmann::json;
+  json j = json::object();
+  j["targets"] = json::array();
+  for (const auto& t : r.targets.list) {
+    const auto& i = macro_quantity_info(t.quantity);
+    j["targets"].push_back({{"name", i.name}, {"key", i.summary_key}, {"value", t.value}, {"tolerance", t.tolerance},
+                            {"form", i.relative ? "relative" : "absolute"},
+                            {"error", i.relative ? "ln(value/target)" : "value - target"},
+                            {"met_when", i.relative ? "|value/target - 1| <= tolerance" : "|value - target| <= tolerance"}});
+  }
+  j["parameters"] = json::array();
+  for (const auto& p : parameters)
+    j["parameters"].push_back({{"key", p.key}, {"initial", p.initial}, {"lower", p.lower}, {"upper", p.upper},
+                               {"space", p.linear ? "linear" : "ln"}});
+  j["method"] = r.method;
+  j["method_description"] =
+      r.method == "secant" ? "bracketing secant, then Illinois regula falsi, on the signed error of the one target over the "
+                             "search coordinate of the one parameter (ln(value), or (value - lower)/(upper - lower) if linear)"
+                           : "GSL nmsimplex2 on the misfit over the search coordinates of the parameters (ln(value), or "
+                             "(value - lower)/(upper - lower) if linear)";
+  j["misfit"] = "sum over the targets of (error/tolerance)^2";
+  const char* method = settings.method == CalibrationMethod::secant        ? "secant"
+                       : settings.method == CalibrationMethod::nelder_mead ? "nelder_mead"
+                                                                           : "auto";
+  j["settings"] = {{"max_evaluations", settings.max_evaluations}, {"tolerance", settings.tolerance},
+                   {"initial_step", settings.initial_step}, {"simplex_tolerance", settings.simplex_tolerance}, {"method", method}};
+  j["evaluations"] = json::array();
+  for (std::size_t k = 0; k < r.history.size(); ++k) {
+    const auto& e = r.history[k];
+    json errors = json::object();
+    for (std::size_t t = 0; t < r.targets.list.size() && t < e.errors.size(); ++t)
+      errors[macro_quantity_info(r.targets.list[t].quantity).name] = number_or_null(e.errors[t]);
+    json ev = {{"index", k}, {"values", e.values}, {"overrides", calibration_overrides(parameters, e.values)},
+               {"ok", e.result.ok}, {"errors", errors}, {"met", e.met}, {"misfit", e.misfit}, {"wall_s", e.wall_s}};
+    add_measured(ev, e.result);
+    j["evaluations"].push_back(ev);
+  }
+  const auto best = calibration_overrides(parameters, r.best);
+  std::string line;
+  for (const auto& o : best) line += (line.empty() ? "--set " : " --set ") + o;
+  j["best"] = {{"index", r.best_index}, {"values", r.best}, {"overrides", best}, {"set", line}, {"misfit", r.best_misfit},
+               {"met", r.converged}};
+  add_measured(j["best"], r.best_result);
+  j["converged"] = r.converged;
+  j["stop_reason"] = r.stop_reason;
+  return j;
 }
 
 }  // namespace rockdem::measure
