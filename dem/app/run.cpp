@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -51,7 +52,11 @@ void print_results(const Summary& s) {
              num("results", "poisson_ratio_x"), num("results", "poisson_ratio_y"));
   fmt::print("  bond breaks        {} ({} tensile, {} shear)\n", num("results", "breaks_total"),
              num("results", "breaks_tensile"), num("results", "breaks_shear"));
-  fmt::print("  failure plane      {:.0f} deg to the axis\n", num("results", "failure_plane_angle_deg"));
+  if (const double a = num("results", "failure_plane_angle_deg"); std::isfinite(a))
+    fmt::print("  failure plane      {:.0f} deg to the axis (band search, z = {:.1f})\n", a,
+               num("results", "failure_plane_significance_z"));
+  else
+    fmt::print("  failure plane      none: no band of breaks denser than uniform scatter (theory.md eq. 12)\n");
   fmt::print("  energy closure     {:.2e} (relative)\n", num("energy", "closure_error"));
   fmt::print("  performance        {:.0f} steps in {:.1f} s, {:.3g} particle-steps/s, {} threads\n",
              num("performance", "steps"), num("performance", "wall_s"), num("performance", "particle_steps_per_s"),

@@ -269,7 +269,7 @@ std::vector<KeySpec> build_schema() {
                    [](auto& s) -> auto& { return s.bonds.moment_weight; }));
   t.push_back(real("bonds.gap_tolerance", "-", nonnegative(), 0.05,
                    "bond every pair whose surface gap is at most this fraction of the smaller radius, i.e. about "
-                   "half this fraction of D (0.05: gaps up to 0.025 D are bonded; theory.md eq. 5a)",
+                   "half this fraction of D (0.05: gaps up to 0.025 D are bonded; theory.md, Gap tolerance)",
                    [](auto& s) -> auto& { return s.bonds.gap_tolerance; }));
   strength_keys(t, "bonds.tensile", 50e6, 6.0, [](Scene& s) -> StrengthDistributionParams& { return s.bonds.tensile; },
                 [](const Scene& s) -> const StrengthDistributionParams& { return s.bonds.tensile; });

@@ -692,20 +692,59 @@ void CompressionTest::summarise(RunResult& r) {
   for (const auto& e : events_) pre_peak += e.time <= t_[ip];
   S.set("results.breaks_before_peak", pre_peak);
 
-  // Orientation histograms (seed 001 Fig. 5).
+  // Orientation histograms (seed 001 Fig. 5) and their significant modes (docs/theory.md eq. 13): the paper
+  // reads a double peak near ±45° for the tensile normals and peaks near ±30° for the shear forces.
   const auto h = measure::orientation_histograms(events_, 10.0);
   S.set("results.orientation.bin_edges_deg", h.tensile_normal.edges_deg);
   S.set("results.orientation.tensile_normal", h.tensile_normal.counts);
   S.set("results.orientation.shear_force", h.shear_force.counts);
+  const auto tensile_modes = measure::histogram_modes(h.tensile_normal);
+  const auto shear_modes = measure::histogram_modes(h.shear_force);
+  auto mode_angles = [](const std::vector<measure::HistogramMode>& m) {
+    std::vector<double> a;
+    for (const auto& x : m) a.push_back(x.angle_deg);
+    return a;
+  };
+  S.set("results.orientation.tensile_normal_modes_deg", mode_angles(tensile_modes));
+  S.set("results.orientation.shear_force_modes_deg", mode_angles(shear_modes));
+  S.set("results.orientation.tensile_double_peak_45", measure::is_double_peak(tensile_modes, 45.0, 10.0));
+  S.set("results.orientation.shear_modes_30", measure::is_double_peak(shear_modes, 30.0, 10.0));
+  S.set("results.orientation.modes_method",
+        "local maxima of the (1,2,1)/4-smoothed histogram, periodic over 180 deg, standing above their key col by "
+        "more than 2 sqrt(peak + col); double peak: exactly two modes of opposite sign with |angle| in centre +- 10");
 
-  // The macro-fracture from the post-peak breaks.
+  // The macro-fracture from the post-peak breaks: the densest band of half-thickness one mean particle diameter,
+  // tested against uniform clouds in the specimen's prism (docs/theory.md eqs. 11-12); up to two (conjugate) bands.
   std::vector<Vec3> post;
   for (const auto& e : events_)
     if (e.time > t_[ip]) post.push_back(e.position);
-  const measure::PlaneFit plane = measure::fit_failure_plane(post);
-  S.set("results.failure_plane_angle_deg", plane.valid && post.size() >= 10 ? plane.angle_to_axis_deg : kNaN);
-  S.set("results.failure_plane_planarity", plane.planarity);
-  S.set("results.failure_plane_points", post.size());
+  measure::FailurePlaneSettings fps;
+  double sum_r = 0;
+  for (double rad : specimen_.radius) sum_r += rad;
+  const auto n_r = static_cast<double>(specimen_.radius.size());
+  fps.band_half_thickness = specimen_.radius.empty() ? s_.specimen.mean_diameter : 2.0 * sum_r / n_r;
+  const auto planes = measure::find_failure_planes(post, specimen_.box, fps);
+  auto set_plane = [&](const std::string& key, const measure::FailurePlane* f) {
+    const bool found = f && f->found;
+    S.set("results." + key + "_found", found);
+    S.set("results." + key + "_angle_deg", found ? f->angle_to_axis_deg : kNaN);
+    S.set("results." + key + "_dip_direction_deg", found ? f->dip_direction_deg : kNaN);
+    S.set("results." + key + "_normal", found ? std::vector<double>{f->normal.x(), f->normal.y(), f->normal.z()}
+                                              : std::vector<double>{});
+    S.set("results." + key + "_significance_z", f ? f->z_score : kNaN);
+    S.set("results." + key + "_p_value", f ? f->p_value : kNaN);
+    S.set("results." + key + "_inlier_share", f ? f->inlier_share : kNaN);
+    S.set("results." + key + "_uniform_share", f ? f->expected_share : kNaN);
+    S.set("results." + key + "_points", f ? f->points : post.size());
+  };
+  set_plane("failure_plane", planes.empty() ? nullptr : &planes[0]);
+  S.set("results.failure_plane_band_half_thickness_m", fps.band_half_thickness);
+  S.set("results.failure_plane_method",
+        fmt::format("densest slab |n.(x - c)| <= h (h = mean particle diameter) over {} normals, refined by least "
+                    "squares; found when its count beats {} uniform clouds in the specimen box with p <= {:g} and "
+                    "z >= {:g}; plane 2: the same search without plane 1's inliers",
+                    fps.directions, fps.null_clouds, fps.p_max, fps.z_min));
+  if (planes.size() > 1) set_plane("failure_plane_2", &planes[1]);
 
   // Kaiser effect (cyclic runs).
   if (s_.loading.protocol == Protocol::Cyclic) {

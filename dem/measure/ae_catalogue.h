@@ -50,6 +50,32 @@ struct OrientationHistograms {
 };
 OrientationHistograms orientation_histograms(std::span<const AeEvent> events, double bin_deg = 10.0);
 
+// Histogram density: counts / total / bin width, in 1/deg (integrates to 1 over [−90, 90]; zeros when empty).
+std::vector<double> normalised_histogram(const AngleHistogram& h);
+
+// Modes of an orientation histogram (docs/theory.md eq. 13). The angle of a line is periodic with period 180°
+// (−90° and +90° are the same line), so the histogram is treated as a circle of bins: it is smoothed lightly
+// with the weights (1, 2, 1)/4, and each local maximum of the smoothed counts is a mode if it stands above its
+// key col — the higher of the two lowest bins met on the way, left and right, to higher ground (or all the way
+// round) — by more than the counting noise: peak − col > noise_factor·sqrt(peak + col), the Poisson standard
+// deviation of the difference of two counts (smoothing only lowers the noise, so this is conservative).
+struct HistogramMode {
+  double angle_deg = 0;   // bin centre refined by a parabola through the smoothed peak and its neighbours
+  double height = 0;      // smoothed count at the peak bin
+  double col = 0;         // smoothed count at its key col
+  std::size_t bin = 0;    // peak bin
+};
+struct ModeSettings {
+  double noise_factor = 2.0;
+  bool smooth = true;
+};
+// Significant modes, in ascending angle (in (−90, 90]). Needs at least 3 bins (else none).
+std::vector<HistogramMode> histogram_modes(const AngleHistogram& h, const ModeSettings& settings = {});
+
+// A double peak in the sense of seed 001 Fig. 5: exactly two significant modes, of opposite sign, whose |angle|
+// are both within centre ± half_width (e.g. 45 ± 10 for the tensile normals, 30 ± 10 for the shear forces).
+bool is_double_peak(std::span<const HistogramMode> modes, double centre_deg = 45.0, double half_width_deg = 10.0);
+
 // Cumulative AE count at each strain sample (events counted at or before each sample's strain, for a
 // monotonically loaded test) and the rate dN/dε by central differences.
 struct AeCurve {
