@@ -612,6 +612,24 @@ void check_scene(const Scene& s, const Reader& r) {
   }
   check_output_directory(c, s.output.directory);
 
+  // The calibration statement names real keys and known targets, the same number of each at most.
+  const auto fitted = s.calibration.fitted_keys();
+  const auto targets = s.calibration.target_names();
+  for (const auto& key : fitted) {
+    const KeySpec* k = find_key(key);
+    if (!k || k->type != KeyType::Real)
+      c.fail("calibration.fitted", c.value("calibration.fitted"),
+             fmt::format("numeric scene keys ('{}' is not one)", key));
+  }
+  for (const auto& t : targets)
+    if (t != "e" && t != "nu" && t != "ucs" && t != "tensile_share")
+      c.fail("calibration.targets", c.value("calibration.targets"),
+             fmt::format("targets among E, nu, UCS, tensile_share ('{}' is not one)", t));
+  if (fitted.empty() != targets.empty())
+    c.fail(fitted.empty() ? "calibration.targets" : "calibration.fitted",
+           c.value(fitted.empty() ? "calibration.targets" : "calibration.fitted"),
+           "calibration.fitted and calibration.targets given together (what was fitted, and to what)");
+
   if (s.numerics.fixed_dt) {
     const SceneEstimate e = estimate_scene(s);
     if (*s.numerics.fixed_dt > e.critical_dt)
@@ -672,6 +690,28 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   text << in.rdbuf();
   return parse_scene(text.str(), path, overrides);
 }
+
+namespace {
+std::vector<std::string> split_list(const std::string& text, bool lower) {
+  std::vector<std::string> out;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const auto comma = text.find(',', pos);
+    std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    if (lower)
+      for (auto& ch : item) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    if (!item.empty()) out.push_back(item);
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<std::string> CalibrationStatement::fitted_keys() const { return split_list(fitted, false); }
+std::vector<std::string> CalibrationStatement::target_names() const { return split_list(targets, true); }
 
 std::string Scene::resolved_toml() const {
   std::string out = fmt::format("# Resolved scene: {} with defaults filled in", path);

@@ -174,6 +174,14 @@ struct SourceLocation {
   int column = 0;
 };
 
+// What the scene states was fitted, and to what (the summary labels each result fitted or predicted from it).
+struct CalibrationStatement {
+  std::string fitted;   // comma-separated scene keys fitted by `rockdem calibrate`, e.g. "bonds.radius_multiplier"
+  std::string targets;  // comma-separated targets they were fitted to: E, nu, UCS, tensile_share
+  std::vector<std::string> fitted_keys() const;
+  std::vector<std::string> target_names() const;  // lower case
+};
+
 struct Scene {
   SpecimenParams specimen;
   MaterialParams material;
@@ -182,6 +190,7 @@ struct Scene {
   MeasurementParams measurement;
   OutputParams output;
   NumericsParams numerics;
+  CalibrationStatement calibration;
 
   // Provenance: the scene text exactly as read, the overrides, and which keys were given.
   std::string path;                    // the scene file as given

@@ -110,6 +110,14 @@ KeySpec path(std::string key, std::optional<std::string> def, std::string desc, 
   return k;
 }
 
+// A free string (optional, no default).
+template <class F>
+KeySpec text(std::string key, std::string desc, F field) {
+  KeySpec k = bind<std::string>(base(std::move(key), KeyType::String, "", {}, std::move(desc)), field);
+  k.optional = true;
+  return k;
+}
+
 // A keyword; the enum's values are the indices of `choices`.
 template <class F>
 KeySpec choice(std::string key, std::vector<std::string> choices, std::size_t def, std::string desc, F field) {
@@ -364,6 +372,15 @@ std::vector<KeySpec> build_schema() {
                    [](auto& s) -> auto& { return s.output.checkpoint_interval; }));
   t.push_back(real("output.progress_interval", "s", positive(), 2.0, "wall time between progress reports",
                    [](auto& s) -> auto& { return s.output.progress_interval; }));
+  // [calibration]
+  t.push_back(text("calibration.fitted",
+                   "the scene keys whose values were fitted by `rockdem calibrate`, comma-separated (e.g. "
+                   "\"bonds.radius_multiplier\"); every other value is given by the papers or chosen",
+                   [](auto& s) -> auto& { return s.calibration.fitted; }));
+  t.push_back(text("calibration.targets",
+                   "what they were fitted to, comma-separated: E, nu, UCS, tensile_share; the summary labels these "
+                   "results fitted and every other result predicted",
+                   [](auto& s) -> auto& { return s.calibration.targets; }));
   // [numerics]
   t.push_back(real("numerics.safety_factor", "-", between(0.0, 1.0, true, false), 0.6,
                    "dt = safety_factor * critical time step (which includes the dashpot's reduction)",

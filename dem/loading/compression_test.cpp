@@ -780,6 +780,28 @@ void CompressionTest::summarise(RunResult& r) {
   S.set("energy.closure_error", en.relative_closure_error());
   S.set("energy.closure_error_J", en.closure_error());
 
+  // Which numbers are fitted and which predicted (the scene's [calibration] statement): a result that was a
+  // calibration target is fitted, every other measured result a prediction; the fitted inputs are listed.
+  {
+    const auto targets = s_.calibration.target_names();
+    const auto is_target = [&](const char* t) { return std::find(targets.begin(), targets.end(), t) != targets.end(); };
+    S.set("provenance.fitted_keys", s_.calibration.fitted_keys());
+    S.set("provenance.targets", targets);
+    S.set("provenance.rule", "results named by provenance.targets are fitted (to the scene's targets); every other "
+                             "result is a prediction; scene values not in provenance.fitted_keys are given by the "
+                             "papers or chosen (the scene's comments say which)");
+    const std::pair<const char*, const char*> map[] = {
+        {"youngs_modulus_Pa", "e"}, {"poisson_ratio", "nu"}, {"ucs_Pa", "ucs"}, {"tensile_fraction", "tensile_share"}};
+    const nlohmann::json results = S.json().at("results");  // a copy: set() below grows the same tree
+    for (const auto& [key, value] : results.items()) {
+      if (!value.is_number()) continue;
+      const char* label = "predicted";
+      for (const auto& [rk, t] : map)
+        if (key == rk && is_target(t)) label = "fitted";
+      S.set("provenance.results." + key, label);
+    }
+  }
+
   S.set("run.completed", r.completed);
   S.set("run.resumes", resumes_);
   S.set("run.stop_reason", stop_reason_);

@@ -95,6 +95,20 @@ TEST_F(RegressionSmallFcc, FullRunMatchesReferenceAndH5pyReadsIt) {
                          (out / "run.h5").string() + "'";
   EXPECT_EQ(std::system(py.c_str()), 0) << py;
   EXPECT_TRUE(fs::exists(out / "run.xdmf"));
+  // No calibration statement in the scene: every result is a prediction.
+  EXPECT_EQ(s["provenance"]["results"]["ucs_Pa"], "predicted");
+  EXPECT_EQ(s["provenance"]["results"]["poisson_ratio"], "predicted");
+}
+
+TEST_F(RegressionSmallFcc, TheCalibrationStatementLabelsItsTargetsFitted) {
+  const fs::path out = run("provenance", "--threads 2 --set calibration.fitted=bonds.radius_multiplier "
+                                         "--set calibration.targets=UCS,e --set loading.strain_limit=0.002");
+  const auto s = read_json(out / "summary.json");
+  EXPECT_EQ(s["provenance"]["results"]["ucs_Pa"], "fitted");
+  EXPECT_EQ(s["provenance"]["results"]["youngs_modulus_Pa"], "fitted");
+  EXPECT_EQ(s["provenance"]["results"]["tensile_fraction"], "predicted");
+  EXPECT_EQ(s["provenance"]["results"]["peak_strain"], "predicted");
+  EXPECT_EQ(s["provenance"]["fitted_keys"][0], "bonds.radius_multiplier");
 }
 
 TEST_F(RegressionSmallFcc, OneAndTwoThreadsGiveBitwiseIdenticalResults) {
