@@ -9,8 +9,8 @@
 // --lattice replaces it by the quick stand-in of the first engine version: a perturbed simple cubic lattice
 // of side x side x 2 side spheres (radii uniform in [0.98, 1] x 3.5 mm, centres jittered by 0.2 % of D,
 // bonded with gap < 5 % of D). Engine parameters are those of scenes/default.toml (seed 001: E = 150 GPa,
-// rho = 2630, mu = 0.5, e = 0.015; calibrated bonds E-bar = 10.9 GPa, lambda-bar = 1.524; local damping 0.7,
-// skin 0.05 D, safety factor 0.8, density scaling 16), platens moving at 0.03 m/s. Each variant is timed `repeats` times and the median is reported,
+// rho = 2630, mu = 0.5, e = 0.015; bond_only pairs, moment weight 0, fitted lambda-bar = 1.068; local damping 0.7
+// on forces and spins, skin 0.05 D, safety factor 0.8, density scaling 16), platens moving at 0.03 m/s. Each variant is timed `repeats` times and the median is reported,
 // after a warm-up of 50 steps.
 
 #include <CLI/CLI.hpp>
@@ -163,8 +163,10 @@ void add_bench_command(CLI::App& app) {
     p.integration.threads = nt;
     // The engine as scenes/default.toml sets it: calibrated bonds, local damping, skin, safety factor and
     // density scaling (these two set the step, not the cost of a step).
-    p.bond.youngs_modulus = 10.9e9;
-    p.bond.radius_multiplier = 1.524;
+    p.bond.pair_stiffness = PairStiffness::BondOnly;
+    p.bond.moment_weight = 0.0;
+    p.bond.radius_multiplier = 1.068;
+    p.contact.wall_stiffness = M_PI * 7e-3 * p.contact.youngs_modulus / 4.0;  // loading.platen_stiffness default
     p.integration.local_damping = 0.7;
     p.integration.skin = 0.05 * 7e-3;  // numerics.verlet_skin = 0.05 of D
     p.integration.safety = 0.8;
