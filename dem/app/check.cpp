@@ -37,6 +37,14 @@ void add_check_command(CLI::App& app) {
                  e.memory_bytes > 0.5 * machine ? "  -- the estimate exceeds half of it" : "");
       if (const std::string why = resource_problem(e); !why.empty())
         fmt::print("  -- beyond this machine: {} (rockdem run refuses it without --force)\n", why);
+      if (!s.output.directory.empty() && e.output_bytes > 0.0) {
+        const double free = free_output_bytes(s.output.directory);
+        if (free >= 0.0)
+          fmt::print("  {:<28} {:.1f} GiB\n", "free space for the output", free / (1024.0 * 1024.0 * 1024.0));
+        if (const DiskProblem d = disk_problem(e, free); !d.key.empty())
+          fmt::print("  -- beyond the free disk space: {}: raise {} (rockdem run refuses it without --force)\n", d.why,
+                     d.key);
+      }
       if (opt->resolved) fmt::print("\n{}", s.resolved_toml());
     } catch (const SceneError& e) {
       fmt::print(stderr, "rockdem: {}\n", e.format());

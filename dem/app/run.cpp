@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "engine/simulation.h"
+#include "io/hdf5_file.h"
 #include "io/scene.h"
 #include "io/scene_estimate.h"
 #include "loading/compression_test.h"
@@ -30,14 +32,9 @@ namespace {
 
 // The output directory must be creatable and writable before anything runs (nothing is written on error:
 // an existing directory is probed without leaving a file, a missing one is only checked for its parent).
+// The same test as the scene's output.directory check (io/scene.h), for --out.
 std::string output_problem(const std::string& dir) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::path p = fs::absolute(dir, ec);
-  while (!p.empty() && !fs::exists(p, ec)) p = p.parent_path();
-  if (p.empty()) return "no existing parent folder";
-  if (!fs::is_directory(p, ec)) return fmt::format("'{}' is not a folder", p.string());
-  if (access(p.c_str(), W_OK) != 0) return fmt::format("'{}' is not writable", p.string());
+  if (const auto p = output_directory_problem(dir)) return p->why;
   return {};
 }
 
@@ -127,12 +124,34 @@ void add_run_command(CLI::App& app) {
       fmt::print(stderr, "rockdem: {}: {}; running anyway (--force)\n", scene.path, why);
     }
     const std::string out = opt->out.empty() ? scene.output.directory : opt->out;
+    const std::string out_key = opt->out.empty() ? "output.directory" : "--out";
+    const std::string out_where = opt->out.empty() ? scene.path : std::string("command line");
+    const auto refuse_out = [&](const std::string& why) {
+      fmt::print(stderr, "rockdem: {}: key '{}': given \"{}\"; expected a folder that can be created and written ({})\n",
+                 out_where, out_key, echo_for_message(out), why);
+      throw CLI::RuntimeError(2);
+    };
     if (!out.empty()) {
-      if (const std::string why = output_problem(out); !why.empty()) {
-        fmt::print(stderr, "rockdem: {}: key '{}': given \"{}\"; expected a folder that can be created and written ({})\n",
-                   opt->out.empty() ? scene.path : std::string("command line"), opt->out.empty() ? "output.directory" : "--out",
-                   out, why);
-        throw CLI::RuntimeError(2);
+      if (const std::string why = output_problem(out); !why.empty()) refuse_out(why);
+      // The output's size against the free space (an upper bound: to the strain limit, every bond broken).
+      if (const DiskProblem d = disk_problem(estimate, free_output_bytes(out)); !d.key.empty()) {
+        if (!opt->force) {
+          fmt::print(stderr, "rockdem: {}: key '{}': given {}; expected a value whose output fits on the disk: {} "
+                     "(rockdem check shows the estimate; --force runs it anyway)\n",
+                     scene.path, d.key, d.key == "output.directory" ? "\"" + echo_for_message(out) + "\""
+                     : fmt::format("{:g} s", d.key == "output.snapshot_interval" ? scene.output.snapshot_interval
+                                                                                 : scene.measurement.series_interval),
+                     d.why);
+          throw CLI::RuntimeError(2);
+        }
+        fmt::print(stderr, "rockdem: {}: {}; running anyway (--force)\n", scene.path, d.why);
+      }
+      // Created here, so that a folder the system refuses (a race, a quota, a limit the check does not know)
+      // is one message naming the key, not a raw "filesystem error" from inside the run.
+      if (!resuming) {
+        std::error_code ec;
+        std::filesystem::create_directories(out, ec);
+        if (ec) refuse_out(fmt::format("creating it failed: {}", ec.message()));
       }
     }
     RunOptions ro;
@@ -142,6 +161,7 @@ void add_run_command(CLI::App& app) {
     ro.resume = resuming;
     ro.overrides = opt->overrides;
     RunResult r;
+    errno = 0;
     try {
       r = run_compression_test(scene, ro);
     } catch (const TimeStepError& e) {
@@ -157,13 +177,27 @@ void add_run_command(CLI::App& app) {
       }
       // A run that could not be carried out (e.g. genesis used up its step budget): one message, exit 1,
       // instead of an uncaught exception (abort).
+      const bool hdf5_on_full_disk = errno == ENOSPC && dynamic_cast<const Hdf5Error*>(&e) != nullptr;
+      if (const std::string what = e.what(); hdf5_on_full_disk || what.find("No space left") != std::string::npos) {
+        // A full disk: exit 1 as any failed run; what was written stays readable (run.h5 up to its last flush,
+        // SWMR), and a checkpoint, if one was written, resumes once space is freed.
+        fmt::print(stderr,
+                   "rockdem: {}: the run stopped: the disk holding '{}' is full ({}); what was written there is "
+                   "readable (run.h5 up to its last flush); free space and rerun, or `rockdem run --resume {}` if "
+                   "it holds a checkpoint.bin\n",
+                   scene.path, echo_for_message(out), what, echo_for_message(out));
+        throw CLI::RuntimeError(1);
+      }
       fmt::print(stderr, "rockdem: {}: the run failed: {}\n", scene.path, e.what());
       throw CLI::RuntimeError(1);
     }
     if (!opt->quiet) print_results(r.summary);
     if (!out.empty() && scene.output.figures && scene.output.hdf5) {
-      const std::string plot = fmt::format("/usr/bin/python3 '{}' '{}' >/dev/null", ROCKDEM_PLOT_SCRIPT, out);
-      if (std::system(plot.c_str()) != 0) fmt::print(stderr, "rockdem: figures could not be made ({})\n", plot);
+      // The figures are a convenience: when only they fail (a full disk, a missing matplotlib) the results
+      // are complete, the exit status stays 0, and one line says so instead of the script's traceback.
+      const std::string plot = fmt::format("/usr/bin/python3 '{}' '{}'", ROCKDEM_PLOT_SCRIPT, out);
+      if (std::system((plot + " >/dev/null 2>&1").c_str()) != 0)
+        fmt::print(stderr, "rockdem: the figures could not be made (the results are complete; `{}` shows why)\n", plot);
     }
     if (!out.empty() && !opt->quiet) fmt::print("rockdem: results in {}\n", std::filesystem::absolute(out).string());
     if (!r.completed) {

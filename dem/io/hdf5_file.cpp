@@ -117,7 +117,10 @@ Hdf5File::Hdf5File(const std::string& path, Mode mode, bool swmr_capable) : path
   if (file_ < 0) fail(path, mode == Mode::Create ? "cannot be created" : "cannot be opened (missing or not HDF5)");
 }
 
+void hdf5_skip_library_cleanup_at_exit() { H5dont_atexit(); }
+
 Hdf5File::~Hdf5File() {
+  QuietErrors quiet;  // a close that fails (full disk) must not print HDF5's error stack from a destructor
   if (file_ >= 0) H5Fclose(file_);
 }
 

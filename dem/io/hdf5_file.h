@@ -13,6 +13,12 @@ class Hdf5Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Tells the HDF5 library not to run its own clean-up at process exit (H5dont_atexit; call before any other
+// HDF5 call). Every file is closed by its Hdf5File; one that cannot be closed (a full disk: the final flush
+// fails) would otherwise make the library's exit handler loop over it and print "HDF5: infinite loop closing
+// library" and a line of garbage after rockdem's own message. The system closes the descriptor either way.
+void hdf5_skip_library_cleanup_at_exit();
+
 // Column types of an extensible table (a 1-D chunked dataset of a compound type).
 enum class ColumnType { Float64, Int64, UInt32 };
 struct TableColumn {

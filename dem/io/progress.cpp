@@ -3,6 +3,7 @@
 #include <fmt/core.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace rockdem {
@@ -36,7 +37,20 @@ std::string ProgressReporter::line(const ProgressState& s, double elapsed_s) {
                      s.upper_bound ? "<= " : "", duration(eta));
 }
 
-void ProgressReporter::print(const ProgressState& s, bool final) {
+std::string ProgressReporter::line(const GenesisProgressState& s, double elapsed_s) {
+  // Fraction of the cost model's steps (an estimate: the genesis may need fewer or more, up to the bound).
+  const double f = s.expected_steps > 0 ? std::min(static_cast<double>(s.step) / s.expected_steps, 0.99) : 0.0;
+  const double eta = f > 0 ? elapsed_s * (1.0 - f) / f : std::nan("");
+  const double rate = s.step > 0 ? elapsed_s / static_cast<double>(s.step) : std::nan("");
+  const double worst = rate * static_cast<double>(std::max<std::int64_t>(0, s.step_bound - s.step));
+  return fmt::format("genesis: {}  step {:>7}  porosity {:.4f}  unbalanced {:.3g}  wall stress {:.3f} MPa  elapsed {}  "
+                     "ETA ~{} (<= {} at the step bound {})",
+                     s.stage, s.step, s.porosity, s.unbalanced_ratio, s.wall_stress / 1e6, duration(elapsed_s),
+                     duration(eta), duration(worst), s.step_bound);
+}
+
+template <class State>
+void ProgressReporter::print(const State& s, bool final) {
   const auto now = std::chrono::steady_clock::now();
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   last_ = now;
@@ -50,12 +64,21 @@ void ProgressReporter::print(const ProgressState& s, bool final) {
   std::fflush(out_);
 }
 
-void ProgressReporter::update(const ProgressState& s) {
+bool ProgressReporter::due() const {
   const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_).count();
-  const double due = terminal_ ? terminal_interval_s_ : interval_s_;
-  if (!printed_ || since >= due) print(s, false);
+  return !printed_ || since >= (terminal_ ? terminal_interval_s_ : interval_s_);
+}
+
+void ProgressReporter::update(const ProgressState& s) {
+  if (due()) print(s, false);
 }
 
 void ProgressReporter::finish(const ProgressState& s) { print(s, true); }
+
+void ProgressReporter::update(const GenesisProgressState& s) {
+  if (due()) print(s, false);
+}
+
+void ProgressReporter::finish(const GenesisProgressState& s) { print(s, true); }
 
 }  // namespace rockdem

@@ -19,6 +19,19 @@ struct ProgressState {
   bool upper_bound = false; // the fraction is a lower bound (of a run that may stop early): "ETA <= ..."
 };
 
+// The genesis of a random dense specimen (specimen/random_dense_packing.h, GenesisProgress): its stage,
+// porosity, unbalanced-force ratio and mean wall stress; the ETA takes steps / expected steps of the
+// genesis cost model, and the step bound (3 x expected) gives the most it can take.
+struct GenesisProgressState {
+  std::string stage;
+  std::int64_t step = 0;
+  double expected_steps = 0.0;
+  std::int64_t step_bound = 0;
+  double porosity = 0.0;          // -, box porosity at the current radii
+  double unbalanced_ratio = 0.0;  // -
+  double wall_stress = 0.0;       // Pa
+};
+
 class ProgressReporter {
  public:
   enum class Style { Auto, Terminal, Plain };
@@ -28,12 +41,18 @@ class ProgressReporter {
   void update(const ProgressState& s);
   // The final report, always printed, ending the terminal line.
   void finish(const ProgressState& s);
+  // The same for the genesis.
+  void update(const GenesisProgressState& s);
+  void finish(const GenesisProgressState& s);
   bool terminal() const { return terminal_; }
   // The text of one report, without line control characters.
   static std::string line(const ProgressState& s, double elapsed_s);
+  static std::string line(const GenesisProgressState& s, double elapsed_s);
 
  private:
-  void print(const ProgressState& s, bool final);
+  template <class State>
+  void print(const State& s, bool final);
+  bool due() const;
   std::FILE* out_;
   double interval_s_;
   double terminal_interval_s_;

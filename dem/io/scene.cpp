@@ -4,7 +4,11 @@
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_sf_gamma.h>
 #include <toml++/toml.h>
+#include <linux/magic.h>
+#include <sys/vfs.h>
 #include <unistd.h>
+
+#include <climits>
 
 #include <cmath>
 #include <filesystem>
@@ -21,9 +25,17 @@ namespace rockdem {
 
 namespace fs = std::filesystem;
 
+std::string echo_for_message(const std::string& text) {
+  if (text.size() <= kEchoChars) return text;
+  std::size_t cut = kEchoChars;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
+  return fmt::format("{}… ({} bytes)", text.substr(0, cut), text.size());
+}
+
 SceneError::SceneError(std::string file, int line, int column, std::string key, std::string given, std::string expected,
                        std::string hint)
-    : std::runtime_error(fmt::format("{}:{}: key '{}': given {}; expected {}", file, line, key, given, expected)),
+    : std::runtime_error(fmt::format("{}:{}: key '{}': given {}; expected {}", echo_for_message(file), line,
+                                     echo_for_message(key), given, expected)),
       file_(std::move(file)),
       line_(line),
       column_(column),
@@ -33,10 +45,11 @@ SceneError::SceneError(std::string file, int line, int column, std::string key, 
       hint_(std::move(hint)) {}
 
 std::string SceneError::format() const {
-  std::string where = file_;
+  std::string where = echo_for_message(file_);
   if (line_ > 0) where += fmt::format(":{}", line_);
   if (line_ > 0 && column_ > 0) where += fmt::format(":{}", column_);
-  std::string out = fmt::format("{}: key '{}': given {}; expected {}", where, key_.empty() ? "(file)" : key_, given_, expected_);
+  std::string out = fmt::format("{}: key '{}': given {}; expected {}", where, key_.empty() ? "(file)" : echo_for_message(key_), given_,
+                                expected_);
   if (!hint_.empty()) out += fmt::format(" ({})", hint_);
   return out;
 }
@@ -54,6 +67,40 @@ std::vector<double> CyclicParams::target_stresses() const {
   if (kind == TargetKind::Fraction)
     for (double& t : out) t *= reference_strength.value_or(0.0);
   return out;
+}
+
+std::optional<OutputDirectoryProblem> output_directory_problem(const std::string& dir) {
+  // Find the nearest existing ancestor without creating anything; it must be a writable directory on a
+  // filesystem that holds files, and the path must fit the system's limits (mkdir fails with
+  // ENAMETOOLONG otherwise, which used to escape as a raw "filesystem error" from `rockdem run`).
+  std::error_code ec;
+  const fs::path p = fs::absolute(dir, ec).lexically_normal();
+  if (ec) return OutputDirectoryProblem{"a path that can be resolved", ec.message()};
+  const std::string abs = p.string();
+  if (abs.size() >= PATH_MAX)
+    return OutputDirectoryProblem{fmt::format("a path shorter than PATH_MAX = {} bytes", PATH_MAX),
+                                  fmt::format("the absolute path has {} bytes", abs.size())};
+  fs::path probe = p;
+  while (!fs::exists(probe, ec) && probe.has_parent_path() && probe != probe.parent_path()) probe = probe.parent_path();
+  long name_max = ::pathconf(probe.c_str(), _PC_NAME_MAX);
+  if (name_max <= 0) name_max = NAME_MAX;
+  for (const auto& part : p)
+    if (static_cast<long>(part.string().size()) > name_max)
+      return OutputDirectoryProblem{fmt::format("folder names of at most NAME_MAX = {} bytes", name_max),
+                                    fmt::format("a folder name of {} bytes", part.string().size())};
+  const std::string shown = echo_for_message(probe.string());
+  if (!fs::is_directory(probe, ec))
+    return OutputDirectoryProblem{"a directory that can be created", fmt::format("'{}' exists and is not a directory", shown)};
+  if (::access(probe.c_str(), W_OK | X_OK) != 0)
+    return OutputDirectoryProblem{"a writable directory", fmt::format("'{}' is not writable", shown)};
+  // root may "write" to /proc and /sys by access(), but no folder can be made there.
+  struct statfs fsinfo {};
+  if (::statfs(probe.c_str(), &fsinfo) == 0 &&
+      (fsinfo.f_type == PROC_SUPER_MAGIC || fsinfo.f_type == SYSFS_MAGIC || fsinfo.f_type == DEBUGFS_MAGIC ||
+       fsinfo.f_type == CGROUP_SUPER_MAGIC || fsinfo.f_type == CGROUP2_SUPER_MAGIC))
+    return OutputDirectoryProblem{"a directory on a filesystem that holds files",
+                                  fmt::format("'{}' is on a kernel pseudo-filesystem (proc, sysfs, ...)", shown)};
+  return std::nullopt;
 }
 
 namespace {
@@ -248,7 +295,7 @@ std::string describe(const toml::node& n) {
       }
       return a + "]";
     }
-    case toml::node_type::string: os << "the string " << toml::value<std::string>(n.as_string()->get()); return os.str();
+    case toml::node_type::string: os << toml::value<std::string>(n.as_string()->get()); return "the string " + echo_for_message(os.str());
     case toml::node_type::integer: os << "the integer " << n.as_integer()->get(); return os.str();
     case toml::node_type::floating_point: return "the real " + toml_literal(n.as_floating_point()->get());
     case toml::node_type::boolean: return std::string("the boolean ") + (n.as_boolean()->get() ? "true" : "false");
@@ -297,7 +344,13 @@ SceneValue convert(const KeySpec& k, const toml::node& n, const SourceLocation& 
     case KeyType::Integer: {
       const auto i = n.as_integer();
       if (!i) throw fail(describe(n));
-      if (!k.range.contains(static_cast<double>(i->get()))) throw fail(fmt::format("{}", i->get()));
+      // Compared in long double (64-bit mantissa on x86-64), which holds every int64 exactly: in double,
+      // 2^53 + 1 rounds to 2^53 and passed a range that ends there (specimen.seed).
+      const auto exact = static_cast<long double>(i->get());
+      const Range& rg = k.range;
+      const bool in = !(rg.min_open ? !(exact > static_cast<long double>(rg.min)) : !(exact >= static_cast<long double>(rg.min))) &&
+                      !(rg.max_open ? !(exact < static_cast<long double>(rg.max)) : !(exact <= static_cast<long double>(rg.max)));
+      if (!in) throw fail(fmt::format("{}", i->get()));
       return static_cast<std::int64_t>(i->get());
     }
     case KeyType::Boolean: {
@@ -320,10 +373,11 @@ SceneValue convert(const KeySpec& k, const toml::node& n, const SourceLocation& 
       std::size_t best_d = std::string::npos;
       for (const auto& c : k.choices) {
         if (c == word) return word;
+        if (word.size() > 2 * kEchoChars) continue;  // no typo of a choice: skip the edit distance
         const std::size_t d = edit_distance(word, c);
         if (d < best_d) best_d = d, best = c;
       }
-      throw fail(fmt::format("\"{}\"", word), best_d <= 3 ? fmt::format("did you mean \"{}\"?", best) : "");
+      throw fail(fmt::format("\"{}\"", echo_for_message(word)), best_d <= 3 ? fmt::format("did you mean \"{}\"?", best) : "");
     }
     case KeyType::RealList: {
       const auto a = n.as_array();
@@ -356,14 +410,36 @@ void apply(Reader& r, const std::string& dotted, const toml::node& n, const Sour
   r.literal[dotted] = toml_literal(v);
 }
 
-SceneError unknown_key(const std::string& dotted, const SourceLocation& at, const std::string& given) {
+// The hint for an unknown key: a key of another table with the same last component ("[bonds] friction"
+// -> material.friction: the key is right, its table wrong), else the nearest key by spelling.
+std::string unknown_key_hint(const std::string& dotted) {
+  const auto dot = dotted.rfind('.');
+  const std::string leaf = dot == std::string::npos ? dotted : dotted.substr(dot + 1);
+  std::vector<std::string> same_leaf;
+  for (const auto& k : scene_schema())
+    if (k.key.substr(k.key.rfind('.') + 1) == leaf) same_leaf.push_back(k.key);
+  if (!same_leaf.empty()) {
+    std::string keys;
+    for (std::size_t i = 0; i < same_leaf.size(); ++i)
+      keys += fmt::format("{}'{}'", i == 0 ? "" : i + 1 == same_leaf.size() ? " or " : ", ", same_leaf[i]);
+    return fmt::format("did you mean {}? '{}' is a key of [{}], not of [{}]", keys, leaf,
+                       same_leaf.front().substr(0, same_leaf.front().rfind('.')),
+                       dot == std::string::npos ? "the top level" : dotted.substr(0, dot));
+  }
+  // A key many times longer than any in the schema is no typo of one (and the edit distances of a 1 MB key
+  // to every schema key took seconds).
+  if (dotted.size() > 2 * kEchoChars) return {};
   const std::string near = nearest_key(dotted);
+  return near.empty() ? "" : fmt::format("did you mean '{}'?", near);
+}
+
+SceneError unknown_key(const std::string& dotted, const SourceLocation& at, const std::string& given) {
   const auto dot = dotted.rfind('.');
   std::string expected = "a key of the schema (rockdem schema lists them)";
   if (dot != std::string::npos && is_section(dotted.substr(0, dot)))
-    expected = fmt::format("a key of [{}] (rockdem schema lists them)", dotted.substr(0, dot));
-  return SceneError(at.file, at.line, at.column, dotted, "the unknown key '" + dotted + "' = " + given, expected,
-                    near.empty() ? "" : fmt::format("did you mean '{}'?", near));
+    expected = fmt::format("a key of [{}] (rockdem schema lists them)", echo_for_message(dotted.substr(0, dot)));
+  return SceneError(at.file, at.line, at.column, dotted, "the unknown key '" + echo_for_message(dotted) + "' = " + given,
+                    expected, unknown_key_hint(dotted));
 }
 
 void walk(Reader& r, const toml::table& t, const std::string& prefix) {
@@ -394,11 +470,11 @@ void apply_override(Reader& r, const std::string& text) {
     throw SceneError(at.file, 0, 0, "", "a byte sequence that is not UTF-8", "key=value in UTF-8");
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw SceneError(at.file, 0, 0, text, "'" + text + "'", "key=value, e.g. --set loading.platen_speed=0.01");
+    throw SceneError(at.file, 0, 0, text, "'" + echo_for_message(text) + "'", "key=value, e.g. --set loading.platen_speed=0.01");
   std::string key = text.substr(0, eq);
   while (!key.empty() && key.back() == ' ') key.pop_back();
   const std::string value = text.substr(eq + 1);
-  if (!find_key(key)) throw unknown_key(key, at, "'" + value + "'");
+  if (!find_key(key)) throw unknown_key(key, at, "'" + echo_for_message(value) + "'");
   // The value is TOML ("0.01", "true", "[0.2, 0.4]", "\"fcc\""); a bare word is taken as a string.
   // A non-ASCII character outside a TOML string is not TOML (and toml++ 3.3 must not see one, see
   // ascii_toml): such a value is a bare word too.
@@ -428,7 +504,7 @@ struct Checker {
   std::string value(const std::string& key) const {
     const KeySpec* k = find_key(key);
     const std::string unit = k->unit.empty() || k->unit == "-" ? "" : " " + k->unit;
-    if (auto it = r.literal.find(key); it != r.literal.end()) return it->second + unit;
+    if (auto it = r.literal.find(key); it != r.literal.end()) return echo_for_message(it->second) + unit;
     const auto v = k->get(s);
     if (!v) return "nothing";
     return toml_literal(*v) + unit + " (default)";
@@ -472,17 +548,8 @@ void check_distribution(const Checker& c, const std::string& prefix, const Stren
 }
 
 void check_output_directory(const Checker& c, const std::string& dir) {
-  // Find the nearest existing ancestor without creating anything; it must be a writable directory.
-  fs::path p = fs::absolute(dir).lexically_normal();
-  std::error_code ec;
-  fs::path probe = p;
-  while (!fs::exists(probe, ec) && probe.has_parent_path() && probe != probe.parent_path()) probe = probe.parent_path();
-  const std::string given = fmt::format("\"{}\"", dir);
-  if (!fs::is_directory(probe, ec))
-    c.fail("output.directory", given, "a directory that can be created",
-           fmt::format("'{}' exists and is not a directory", probe.string()));
-  if (::access(probe.c_str(), W_OK | X_OK) != 0)
-    c.fail("output.directory", given, "a writable directory", fmt::format("'{}' is not writable", probe.string()));
+  if (const auto problem = output_directory_problem(dir))
+    c.fail("output.directory", fmt::format("\"{}\"", echo_for_message(dir)), problem->expected, problem->why);
 }
 
 // The specimen file must be readable and consistent (read_specimen: finite values, spheres inside a box
@@ -491,7 +558,7 @@ void check_output_directory(const Checker& c, const std::string& dir) {
 // dimensions, so two different prisms would be silently mixed.
 void check_specimen_file(const Checker& c, const SpecimenParams& sp) {
   const std::string& file = sp.file;
-  const std::string given = fmt::format("{} (looked for at {})", c.value("specimen.file"), file);
+  const std::string given = fmt::format("{} (looked for at {})", c.value("specimen.file"), echo_for_message(file));
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) c.fail("specimen.file", given, "an existing specimen file (HDF5)", "no such file");
   std::ifstream in(file, std::ios::binary);
@@ -556,6 +623,14 @@ void check_scene(const Scene& s, const Reader& r) {
              fmt::format("at most {:g} x specimen.size_min = {:g} (the random dense genesis is made for size laws up to "
                          "{:g} : 1; a wider one packs small spheres loose in the voids of large ones)",
                          kMaxSizeRatio, kMaxSizeRatio * sp.size_min, kMaxSizeRatio));
+    if (const double jammed = jammed_box_porosity(sp.length, sp.width, sp.height, sp.mean_diameter);
+        sp.target_porosity > jammed + kJammedPorosityTolerance)
+      c.fail("specimen.target_porosity", c.value("specimen.target_porosity"),
+             fmt::format("at most {:.3f}: this prism jams at a box porosity of about {:.3f} (random close packing 0.366 "
+                         "in the bulk, looser along the walls); the genesis shrinks spheres drawn denser than jammed "
+                         "into place, but cannot grow looser ones into jamming within its step bound",
+                         jammed + kJammedPorosityTolerance, jammed),
+             "lower it: it sets the particle count, and the specimen's porosity is the jammed one");
     if (sp.size_distribution == SizeLaw::TruncatedNormal) {
       const double mass = gsl_cdf_gaussian_P(sp.size_max - 1.0, sp.size_std) - gsl_cdf_gaussian_P(sp.size_min - 1.0, sp.size_std);
       if (!(mass >= kMinWindowMass))
@@ -581,20 +656,12 @@ void check_scene(const Scene& s, const Reader& r) {
     check_distribution(c, "bonds.tensile", s.bonds.tensile);
     if (s.bonds.shear_mode == ShearStrengthMode::Distribution) check_distribution(c, "bonds.shear", s.bonds.shear);
     if (s.bonds.pair_stiffness == PairStiffnessModel::BondOnly) {
-      // The bonded pair's stiffness is then the contact's (theory.md eq. 6): a bond stiffness key would be ignored.
-      for (const char* key : {"bonds.modulus", "bonds.stiffness_ratio"})
-        if (s.given(key))
-          c.fail(key, c.value(key),
-                 "no value: with bonds.pair_stiffness = \"bond_only\" the bond's stiffness is the contact's, kn-bar A = "
-                 "Kn = pi D E / 4 and ks-bar A = Ks = material.ks_over_kn x Kn");
+      // (bonds.modulus and bonds.stiffness_ratio have no effect then: schema.cpp irrelevance refuses them.)
       if (s.material.contact_law != ContactModel::Linear)
         c.fail("bonds.pair_stiffness", c.value("bonds.pair_stiffness"),
                "\"parallel\" with material.contact_law = \"hertz_mindlin\" (bond_only takes the linear law's Kn and Ks)");
     }
   }
-  if (s.loading.platen_stiffness && s.material.contact_law != ContactModel::Linear)
-    c.fail("loading.platen_stiffness", c.value("loading.platen_stiffness"),
-           "no value with material.contact_law = \"hertz_mindlin\" (the platen stiffness is the linear law's Kn)");
 
   const auto& cy = s.loading.cyclic;
   if (s.loading.protocol == Protocol::Cyclic) {
@@ -619,12 +686,12 @@ void check_scene(const Scene& s, const Reader& r) {
     const KeySpec* k = find_key(key);
     if (!k || k->type != KeyType::Real)
       c.fail("calibration.fitted", c.value("calibration.fitted"),
-             fmt::format("numeric scene keys ('{}' is not one)", key));
+             fmt::format("numeric scene keys ('{}' is not one)", echo_for_message(key)));
   }
   for (const auto& t : targets)
     if (t != "e" && t != "nu" && t != "ucs" && t != "tensile_share")
       c.fail("calibration.targets", c.value("calibration.targets"),
-             fmt::format("targets among E, nu, UCS, tensile_share ('{}' is not one)", t));
+             fmt::format("targets among E, nu, UCS, tensile_share ('{}' is not one)", echo_for_message(t)));
   if (fitted.empty() != targets.empty())
     c.fail(fitted.empty() ? "calibration.targets" : "calibration.fitted",
            c.value(fitted.empty() ? "calibration.targets" : "calibration.fitted"),
@@ -649,7 +716,51 @@ void fill_derived(Scene& s) {
 }  // namespace
 
 
-Scene parse_scene(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
+namespace {
+// The dotted key of the `key = value` on `line` (1-based) of TOML text: the last [table] (or [[table]])
+// header above it, then the key before '='. Empty when that line holds no key = value. For messages about
+// a value toml++ itself refuses (a number outside int64 or double), which toml++ reports by position only.
+std::string key_on_line(const std::string& text, std::size_t line) {
+  const auto compact = [](std::string k) {  // "a . b" -> "a.b"; no spaces are allowed in bare keys
+    std::erase_if(k, [](char ch) { return ch == ' ' || ch == '\t'; });
+    return k;
+  };
+  std::string table;
+  std::istringstream in(text);
+  std::string l;
+  for (std::size_t n = 1; n <= line && std::getline(in, l); ++n) {
+    const auto first = l.find_first_not_of(" \t");
+    if (first == std::string::npos || l[first] == '#') continue;
+    if (l[first] == '[') {
+      const auto begin = l.find_first_not_of('[', first);
+      const auto end = l.find(']', begin);
+      if (begin != std::string::npos && end != std::string::npos) table = compact(l.substr(begin, end - begin));
+      continue;
+    }
+    if (n == line) {
+      const auto eq = l.find('=', first);
+      if (eq == std::string::npos) return {};
+      const std::string key = compact(l.substr(first, eq - first));
+      return table.empty() ? key : table + "." + key;
+    }
+  }
+  return {};
+}
+
+// toml++'s description of a number it cannot represent: an integer outside int64, a real outside double.
+bool number_out_of_range(std::string_view description) {
+  return description.find("is not representable in 64 bits") != std::string_view::npos ||
+         description.find("exceeds length limit") != std::string_view::npos ||
+         (description.find("floating-point") != std::string_view::npos &&
+          description.find("could not be interpreted as a value") != std::string_view::npos);
+}
+}  // namespace
+
+Scene parse_scene(const std::string& text_as_read, const std::string& path, const std::vector<std::string>& overrides) {
+  // A UTF-8 byte-order mark at the start (some Windows editors write one) is accepted and skipped: it is not
+  // content, and refusing it as "a non-ASCII character" only puzzled users. The scene's text keeps it.
+  static constexpr std::string_view kBom = "\xEF\xBB\xBF";
+  const std::string text = text_as_read.starts_with(kBom) ? text_as_read.substr(kBom.size()) : text_as_read;
   if (const auto [line, col] = first_invalid_utf8(text); line > 0)
     throw SceneError(path, line, col, "", "a byte sequence that is not UTF-8", "a TOML file in UTF-8");
   const AsciiToml ascii = ascii_toml(text);
@@ -658,7 +769,7 @@ Scene parse_scene(const std::string& text, const std::string& path, const std::v
                      "ASCII outside strings and comments (TOML 1.0; write units such as µm in a comment)");
   Scene s;
   s.path = path;
-  s.text = text;
+  s.text = text_as_read;
   s.overrides = overrides;
   for (const auto& k : scene_schema())
     if (k.default_value) k.set(s, *k.default_value);
@@ -668,6 +779,22 @@ Scene parse_scene(const std::string& text, const std::string& path, const std::v
     root = toml::parse(ascii.text, path);
   } catch (const toml::parse_error& e) {
     const auto& b = e.source().begin;
+    if (const std::string_view d = e.description(); number_out_of_range(d)) {
+      const std::string key = key_on_line(ascii.text, b.line);
+      const KeySpec* k = find_key(key);
+      // toml++ quotes the number: "... '99999999999999999999' is not representable in 64 bits".
+      const auto q0 = d.find('\''), q1 = q0 == std::string_view::npos ? q0 : d.find('\'', q0 + 1);
+      const std::string number = q1 == std::string_view::npos ? std::string() : std::string(d.substr(q0 + 1, q1 - q0 - 1));
+      const bool integer = d.find("integer") != std::string_view::npos;
+      const std::string given =
+          number.empty() ? echo_for_message(std::string(d))
+                         : fmt::format("the {} {}, beyond what {} holds", integer ? "integer" : "number",
+                                       echo_for_message(number), integer ? "a 64-bit integer" : "a double");
+      const bool numeric = k && (k->type == KeyType::Real || k->type == KeyType::Integer || k->type == KeyType::RealList);
+      throw SceneError(path, static_cast<int>(b.line), ascii.scene_column(b.line, b.column), key, given,
+                       (numeric ? expectation(*k) + " " : std::string()) +
+                           "(TOML holds integers up to 9223372036854775807 in magnitude, reals up to 1.8e308)");
+    }
     throw SceneError(path, static_cast<int>(b.line), ascii.scene_column(b.line, b.column), "",
                      "text that is not valid TOML",
                      std::string("valid TOML: ") + std::string(e.description()));

@@ -40,6 +40,11 @@ class SceneError : public std::runtime_error {
   std::string hint_;
 };
 
+// A piece of the user's text (a string, key, word or path) as a message echoes it: at most
+// kEchoChars characters, then "…" and its full length, so that a refused 1 MB value is not sent back whole.
+inline constexpr std::size_t kEchoChars = 80;
+std::string echo_for_message(const std::string& text);
+
 // ------------------------------------------------------------------------------------------- sections
 enum class Packing { SimpleCubic, Fcc, Hcp, RandomDense };
 enum class SizeLaw { Uniform, TruncatedNormal };
@@ -202,6 +207,15 @@ struct Scene {
   // The fully resolved scene (defaults filled in) as TOML text; parsing it gives the same Scene.
   std::string resolved_toml() const;
 };
+
+// Why `dir` cannot be made the output folder, or nothing: an existing file on its way, a folder that
+// cannot be written, a kernel pseudo-filesystem, a path over PATH_MAX or a folder name over NAME_MAX.
+// Creates nothing. The scene check (output.directory) and `rockdem run --out` share it.
+struct OutputDirectoryProblem {
+  std::string expected;  // "a writable directory", ...
+  std::string why;       // "'/x' is not writable", ...
+};
+std::optional<OutputDirectoryProblem> output_directory_problem(const std::string& dir);
 
 // Parses and checks a scene file; `overrides` are "dotted.key=value" strings (the value is TOML, or a
 // bare word taken as a string). Throws SceneError on the first problem. Writes nothing.

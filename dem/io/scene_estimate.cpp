@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <system_error>
 
 namespace rockdem {
 
@@ -99,7 +101,53 @@ SceneEstimate estimate_scene(const Scene& s) {
       sp.packing == Packing::RandomDense && sp.file.empty() ? genesis_expected_steps(sp.target_porosity) : 0.0;
   // Per particle: ~40 doubles of state and ~14 neighbour pairs of 16 bytes; per bond: ~24 doubles.
   e.memory_bytes = e.particles * (40 * 8 + 14 * 16) + e.bonds * 24 * 8;
+
+  // Output: one series row per control interval (series_interval rounded to whole steps, at least one), a
+  // snapshot at the start, at the first row after each snapshot_interval and at the end.
+  e.control_interval = std::max(1.0, std::round(s.measurement.series_interval / e.dt)) * e.dt;
+  e.series_rows = 1.0 + std::ceil(e.simulated_time / e.control_interval);
+  e.snapshots = 2.0 + std::min(std::floor(e.simulated_time / s.output.snapshot_interval), e.series_rows - 1.0);
+  if (s.output.hdf5 && !s.output.directory.empty()) {
+    e.snapshot_bytes = e.snapshots * (e.particles * kSnapshotBytesPerParticle + e.bonds * kSnapshotBytesPerBond +
+                                      kSnapshotIndexBytes);
+    e.series_bytes = e.series_rows * kSeriesRowBytes;
+    e.event_bytes = e.bonds * kEventBytes;
+    e.output_bytes = e.snapshot_bytes + e.series_bytes + e.event_bytes +
+                     e.particles * kSpecimenBytesPerParticle + e.bonds * kSpecimenBytesPerBond + s.text.size() +
+                     (s.output.xdmf ? e.snapshots * kXdmfBytesPerSnapshot : 0.0);
+  }
   return e;
+}
+
+double free_output_bytes(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p = fs::absolute(dir, ec);
+  if (ec) return -1.0;
+  while (!fs::exists(p, ec) && p.has_parent_path() && p != p.parent_path()) p = p.parent_path();
+  const fs::space_info info = fs::space(p, ec);
+  if (ec) return -1.0;
+  return static_cast<double>(info.available);
+}
+
+namespace {
+std::string bytes_text(double b) {
+  constexpr double KiB = 1024.0, MiB = KiB * 1024.0, GiB = MiB * 1024.0;
+  if (b >= GiB) return fmt::format("{:.1f} GiB", b / GiB);
+  if (b >= MiB) return fmt::format("{:.1f} MiB", b / MiB);
+  return fmt::format("{:.0f} KiB", std::ceil(b / KiB));
+}
+}  // namespace
+
+DiskProblem disk_problem(const SceneEstimate& e, double free_bytes) {
+  if (free_bytes < 0.0 || e.output_bytes <= free_bytes) return {};
+  const char* key = "output.snapshot_interval";
+  if (e.series_bytes > e.snapshot_bytes && e.series_bytes > e.event_bytes) key = "measurement.series_interval";
+  else if (e.event_bytes > e.snapshot_bytes && e.event_bytes > e.series_bytes) key = "output.directory";
+  return {key, fmt::format("the estimated output {} (snapshots {}, series {}, events {}) exceeds the {} free for the "
+                           "output folder",
+                           bytes_text(e.output_bytes), bytes_text(e.snapshot_bytes), bytes_text(e.series_bytes),
+                           bytes_text(e.event_bytes), bytes_text(free_bytes))};
 }
 
 double estimated_run_seconds(const SceneEstimate& e) {
@@ -135,6 +183,8 @@ std::string format_estimate(const SceneEstimate& e) {
   out += fmt::format("  {:<28} {:.4g}\n", "steps (at most)", e.steps);
   if (e.genesis_steps > 0.0) out += fmt::format("  {:<28} {:.4g}\n", "genesis steps (rough)", e.genesis_steps);
   out += fmt::format("  {:<28} {:.1f} MiB\n", "memory (rough)", e.memory_bytes / (1024.0 * 1024.0));
+  out += fmt::format("  {:<28} {} ({:.0f} snapshots, {:.0f} series rows, events of every bond; at most)\n",
+                     "output (estimate)", bytes_text(e.output_bytes), e.snapshots, e.series_rows);
   out += fmt::format("  {:<28} {:.3g} s ({:.3g} h, one thread at {:.2g} particle-steps/s, to the strain limit)\n",
                      "run time (rough)",
                      estimated_run_seconds(e), estimated_run_seconds(e) / 3600.0, kParticleStepsPerSecondOneThread);

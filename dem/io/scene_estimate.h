@@ -24,7 +24,30 @@ struct SceneEstimate {
   double steps = 0.0;               // simulated_time / dt
   double genesis_steps = 0.0;       // a random dense genesis: genesis_expected_steps (its cost model); else 0
   double memory_bytes = 0.0;        // rough: per-particle and per-bond state plus neighbour lists
+  // What the run writes (io/run_writer.h layout), an upper bound: the run to the strain limit, every bond
+  // broken. Nothing when output.hdf5 is false or output.directory is empty (summary.json aside).
+  double control_interval = 0.0;    // s, measurement.series_interval, at least one step (the loop's cadence)
+  double series_rows = 0.0;         // 1 + simulated_time / control_interval
+  double snapshots = 0.0;           // the first, one per snapshot_interval (at most one per row), the last
+  double snapshot_bytes = 0.0;      // snapshots x (particles x kSnapshotBytesPerParticle + bonds x 4 + index row)
+  double series_bytes = 0.0;        // series_rows x kSeriesRowBytes
+  double event_bytes = 0.0;         // bonds x kEventBytes
+  double output_bytes = 0.0;        // all of it, plus the specimen and the XDMF index
 };
+
+// Bytes per record of run.h5 (io/run_writer.h; the columns of loading/compression_test.cpp): a snapshot
+// stores per particle id (4), radius (8), broken_bonds (4), position (24) and velocity (24), per bond its
+// state (4), and an index row (32); a series row is 25 Float64 columns; an event 20 Float64 + 5 Int64
+// columns; the specimen group per particle id, position, radius (36), per bond the pair and two strengths (24).
+// The XDMF index (run.xdmf) holds about 2 KiB of text per snapshot.
+constexpr double kSnapshotBytesPerParticle = 64.0;
+constexpr double kSnapshotBytesPerBond = 4.0;
+constexpr double kSnapshotIndexBytes = 32.0;
+constexpr double kSeriesRowBytes = 25 * 8.0;
+constexpr double kEventBytes = 25 * 8.0;
+constexpr double kSpecimenBytesPerParticle = 36.0;
+constexpr double kSpecimenBytesPerBond = 24.0;
+constexpr double kXdmfBytesPerSnapshot = 2048.0;
 
 SceneEstimate estimate_scene(const Scene& s);
 
@@ -40,6 +63,18 @@ constexpr double kMemoryLimitBytes = 20.0 * 1024.0 * 1024.0 * 1024.0;  // 20 GiB
 constexpr double kRunTimeLimitSeconds = 48.0 * 3600.0;                 // 48 h
 // Empty when the estimate is within the limits; otherwise one line naming what exceeds which limit.
 std::string resource_problem(const SceneEstimate& e);
+// Free bytes for an unprivileged writer on the filesystem that would hold `dir` (its nearest existing
+// ancestor; std::filesystem::space), or a negative number when that cannot be told.
+double free_output_bytes(const std::string& dir);
+// When the estimated output does not fit in `free_bytes`: the key that sets most of it
+// (output.snapshot_interval, measurement.series_interval, or output.directory for the events) and one line
+// saying what exceeds what. Empty key: it fits (or free_bytes < 0, unknown).
+struct DiskProblem {
+  std::string key;
+  std::string why;
+};
+DiskProblem disk_problem(const SceneEstimate& e, double free_bytes);
+
 // The estimate as aligned "name: value" lines for `rockdem check`.
 std::string format_estimate(const SceneEstimate& e);
 

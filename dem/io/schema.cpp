@@ -426,6 +426,11 @@ std::optional<std::string> irrelevance(const Scene& s, const std::string& key) {
     return "material.contact_law = \"linear\"";
   if (key == "material.restitution" && s.material.damping_ratio) return "material.damping_ratio is given";
   if (starts_with(key, "bonds.") && key != "bonds.enabled" && !s.bonds.enabled) return "bonds.enabled = false";
+  // bond_only: the pair's stiffness is the contact's, kn-bar A = Kn, ks-bar A = Ks (theory.md eq. 6).
+  if ((key == "bonds.modulus" || key == "bonds.stiffness_ratio") && s.bonds.pair_stiffness == PairStiffnessModel::BondOnly)
+    return "bonds.pair_stiffness = \"bond_only\" (the bond's stiffness is then the contact's Kn and Ks)";
+  if (key == "loading.platen_stiffness" && s.material.contact_law != ContactModel::Linear)
+    return "material.contact_law = \"hertz_mindlin\" (the platen stiffness is the linear law's Kn)";
   auto dist_rule = [&](const std::string& prefix, const StrengthDistributionParams& d) -> std::optional<std::string> {
     if (key == prefix + ".std" && d.law != StrengthLaw::Normal) return prefix + ".distribution = \"weibull\"";
     if (key == prefix + ".shape" && d.law != StrengthLaw::Weibull) return prefix + ".distribution = \"normal\"";

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <stdexcept>
 #include <type_traits>
@@ -102,8 +103,8 @@ std::optional<double> slope(const std::vector<double>& x, const std::vector<doub
 }
 
 // Checkpoint file (OUT/checkpoint.bin): a flat little-endian byte stream, written atomically. The last two
-// characters are the format version (02: ControlState carries the peak strain).
-constexpr char kCheckpointMagic[8] = {'R', 'D', 'M', 'R', 'U', 'N', '0', '2'};
+// characters are the format version (02: ControlState carries the peak strain; 03: and the break count).
+constexpr char kCheckpointMagic[8] = {'R', 'D', 'M', 'R', 'U', 'N', '0', '3'};
 const char* const kCheckpointName = "checkpoint.bin";
 
 class ByteWriter {
@@ -257,7 +258,23 @@ void CompressionTest::setup() {
   // The genesis runs on the experiment's threads (--threads overrides numerics.threads for both: ensemble
   // ranks with one thread each must not start an all-core genesis each).
   threads_ = opt_.threads >= 0 ? opt_.threads : s_.numerics.threads;
-  specimen_ = specimen_from_scene(s_, &genesis_, threads_);
+  // A random dense genesis takes tens of seconds at the default size: the same progress line as the
+  // loading's (not with --quiet, which sets no log).
+  std::optional<ProgressReporter> genesis_progress;
+  GenesisProgressState last;
+  std::function<void(const GenesisProgress&)> observer;
+  if (opt_.log) {
+    genesis_progress.emplace(opt_.log, s_.output.progress_interval);
+    observer = [&](const GenesisProgress& g) {
+      last = {g.stage, g.steps, g.expected_steps, g.step_bound, g.box_porosity, g.unbalanced_ratio, g.wall_stress};
+      genesis_progress->update(last);
+    };
+  }
+  specimen_ = specimen_from_scene(s_, &genesis_, threads_, observer);
+  if (genesis_progress && last.step > 0) {
+    last.stage = "done";
+    genesis_progress->finish(last);
+  }
   genesis_s_ = seconds_since(t0);
   if (specimen_.provenance.code_version.empty())
     specimen_.provenance.code_version = fmt::format("rockdem {} ({})", kVersion, kGitRevision);
@@ -278,7 +295,7 @@ void CompressionTest::setup() {
   h0_ = zhi - zlo;
   const Vec3 size = specimen_.box.size();
   area_ = measure::effective_area(size.x(), size.y(), s_.specimen.mean_diameter, s_.measurement.area_beta);
-  protocol_ = make_protocol(s_.loading);
+  protocol_ = make_protocol(s_.loading, !specimen_.bonds.empty());
 
   if (s_.measurement.particles_per_face > 0) {
     std::vector<Vec3> x(sim_->size());
@@ -405,7 +422,14 @@ RunResult CompressionTest::run() {
   r.out_dir = out_;
   // An empty output directory means: write nothing at all.
   if (out_.empty()) writer_enabled_ = false;
-  else std::filesystem::create_directories(out_);
+  else {
+    std::error_code ec;
+    std::filesystem::create_directories(out_, ec);
+    if (ec)  // a bad input (exit 2 in rockdem run), not a failed run
+      throw std::invalid_argument(
+          fmt::format("key 'output.directory': given \"{}\"; expected a folder that can be created ({})",
+                      echo_for_message(out_), ec.message()));
+  }
   setup();
   log(fmt::format("rockdem: {} particles, {} bonds, dt = {:.3e} s (critical {:.3e} s), {} threads, genesis {:.1f} s",
                   sim_->size(), sim_->bond_total(), sim_->dt(), sim_->critical_dt(), sim_->threads(), genesis_s_));
@@ -413,7 +437,7 @@ RunResult CompressionTest::run() {
   const double interval = s_.measurement.series_interval;
   const auto steps_per_interval = std::max<std::int64_t>(1, std::llround(interval / sim_->dt()));
   ProgressReporter progress(opt_.log ? opt_.log : stderr, s_.output.progress_interval);
-  const StopCriterion stop = stop_criterion(s_.loading);  // the protocol's, for the ETA
+  const StopCriterion stop = stop_criterion(s_.loading, !specimen_.bonds.empty());  // the protocol's, for the ETA
   const bool show_progress = opt_.log != nullptr;
   PlatenCommand cmd;
   if (opt_.resume) {
@@ -457,6 +481,7 @@ RunResult CompressionTest::run() {
       state_.peak_strain = state_.strain;
     }
     record_events(t_prev, strain_prev, stress_prev);
+    state_.breaks = static_cast<std::int64_t>(events_.size());
     record_row(cmd);
     if (state_.time + 1e-12 >= next_snapshot_) {
       snapshot();
@@ -584,6 +609,7 @@ void CompressionTest::resume() {
     c.strain = strain_[k];
     c.stress = stress_[k];
     c.peak_stress = std::max(c.peak_stress, stress_[k]);
+    c.breaks = static_cast<std::int64_t>(ae_[k]);
     protocol_->update(c);
   }
   if (writer_) rebuild_file(out_ + "/run.h5.killed", series_rows, event_rows, snapshots);

@@ -16,7 +16,7 @@ bool StopCriterion::reached(const ControlState& s, std::string* reason) const {
     if (reason) *reason = fmt::format("strain limit {:g} reached", strain_limit);
     return true;
   }
-  if (s.peak_stress > min_peak && s.stress < post_peak_fraction * s.peak_stress) {
+  if (peak_meaningful(s) && s.stress < post_peak_fraction * s.peak_stress) {
     if (reason) *reason = fmt::format("stress fell below {:g} of the peak", post_peak_fraction);
     return true;
   }
@@ -25,7 +25,7 @@ bool StopCriterion::reached(const ControlState& s, std::string* reason) const {
 
 StopCriterion::Progress StopCriterion::progress(const ControlState& s, bool monotonic) const {
   const double by_limit = std::clamp(s.strain / strain_limit, 0.0, 1.0);
-  const bool past_peak = monotonic && s.peak_stress > min_peak && s.stress < 0.98 * s.peak_stress &&
+  const bool past_peak = monotonic && peak_meaningful(s) && s.stress < 0.98 * s.peak_stress &&
                          s.strain > s.peak_strain;
   if (!past_peak) return {by_limit, true};
   const double slope = (s.peak_stress - s.stress) / (s.strain - s.peak_strain);  // Pa per unit strain, > 0
@@ -34,15 +34,16 @@ StopCriterion::Progress StopCriterion::progress(const ControlState& s, bool mono
   return {std::clamp(s.strain / strain_at_stop, 0.0, 1.0), false};
 }
 
-StopCriterion stop_criterion(const LoadingParams& p) {
+StopCriterion stop_criterion(const LoadingParams& p, bool bonded) {
   StopCriterion stop;
+  stop.require_break = bonded;
   stop.strain_limit = p.strain_limit;
   stop.post_peak_fraction = p.post_peak_fraction;
   return stop;
 }
 
-std::unique_ptr<LoadingProtocol> make_protocol(const LoadingParams& p) {
-  const StopCriterion stop = stop_criterion(p);
+std::unique_ptr<LoadingProtocol> make_protocol(const LoadingParams& p, bool bonded) {
+  const StopCriterion stop = stop_criterion(p, bonded);
   switch (p.protocol) {
     case Protocol::Monotonic:
       return std::make_unique<MonotonicProtocol>(p.platen_speed, stop);

@@ -3,6 +3,7 @@
 // The bottom platen is fixed; the top platen moves along −z (loading) or +z (unloading) (seed 000: "the
 // bottom load panel is fixed, and the top panel is declined as a constant rate"; seed 001: 0.03 m/s).
 // One protocol is one file pair named after its scene keyword (loading.protocol): monotonic, cyclic.
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -16,6 +17,7 @@ struct ControlState {
   double stress = 0;       // Pa, axial stress, compression positive
   double peak_stress = 0;  // Pa, highest stress so far
   double peak_strain = 0;  // strain at that stress
+  std::int64_t breaks = 0; // bond breaks so far
 };
 
 enum class PlatenPhase { Load, Unload, Done };
@@ -35,14 +37,30 @@ class LoadingProtocol {
 };
 
 // The protocol named by params.protocol; the registry (protocol.cpp) is the one place to add one.
-std::unique_ptr<LoadingProtocol> make_protocol(const LoadingParams& params);
+// `bonded`: the specimen has bonds (the post-peak rule then waits for the first break, StopCriterion).
+std::unique_ptr<LoadingProtocol> make_protocol(const LoadingParams& params, bool bonded);
 
 // The stop criterion shared by the protocols: strain limit, or stress below a fraction of the peak once
-// the peak is meaningful (above `min_peak_fraction_of_reference` of the reference, i.e. real loading).
+// the peak is meaningful: above min_peak and, in a bonded specimen, past the elastic stage.
+//
+// Why a bond must have broken (require_break): the post-peak rule looks for failure, and failure of a
+// bonded-particle specimen is bond breakage (Potyondy & Cundall 2004: the bonded assembly is elastic until
+// its bonds start to break; crack initiation comes well before the peak). Before the first break a drop of
+// the platen stress is not softening but a transient: when the platen starts moving the stress first
+// overshoots (the locked-in stress plus the impedance rho c v of the first contact wave) and then relaxes.
+// Whether a control sample lands on that overshoot depends on the control interval
+// (measurement.series_interval): with 1e-6 s a small specimen was stopped at strain 3.6e-6 with a "UCS" of
+// 2 MPa instead of 291 MPa (issue 19). The break count does not depend on the sampling, so neither does
+// the rule. A specimen without bonds has no such marker and keeps the min_peak test alone.
 struct StopCriterion {
   double strain_limit = 0.02;
   double post_peak_fraction = 0.8;
   double min_peak = 1e6;  // Pa: below this the specimen is not loaded yet and "post peak" means nothing
+  bool require_break = false;  // the post-peak rule waits for the first bond break (bonded specimens)
+  // Whether the running peak is one the post-peak rule may compare with (see above).
+  bool peak_meaningful(const ControlState& s) const {
+    return s.peak_stress > min_peak && (!require_break || s.breaks > 0);
+  }
   bool reached(const ControlState& s, std::string* reason) const;
   // The share of the run done, for the progress line's ETA (wall time goes with strain at a constant
   // platen speed). Until the peak is passed it is strain / strain limit, an upper bound of the run
@@ -56,7 +74,8 @@ struct StopCriterion {
   Progress progress(const ControlState& s, bool monotonic) const;
 };
 
-// The stop criterion of the scene's loading (strain limit, post-peak fraction).
-StopCriterion stop_criterion(const LoadingParams& params);
+// The stop criterion of the scene's loading (strain limit, post-peak fraction) for a specimen with or
+// without bonds.
+StopCriterion stop_criterion(const LoadingParams& params, bool bonded);
 
 }  // namespace rockdem

@@ -77,13 +77,14 @@ RandomDensePackingParams random_dense_params(const Scene& s, int threads) {
   return p;
 }
 
-Specimen specimen_from_scene(const Scene& s, RandomDensePackingReport* report, int threads) {
+Specimen specimen_from_scene(const Scene& s, RandomDensePackingReport* report, int threads,
+                             const std::function<void(const GenesisProgress&)>& observer) {
   Specimen sp;
   if (!s.specimen.file.empty()) {
     sp = read_specimen(s.specimen.file);
   } else if (s.specimen.packing == Packing::RandomDense) {
     const RandomDensePackingParams p = random_dense_params(s, threads);
-    sp = random_dense_packing(p, report);
+    sp = random_dense_packing(p, report, observer);
     sp.provenance.parameters = s.resolved_toml();
   } else {
     RegularPackingParams p;

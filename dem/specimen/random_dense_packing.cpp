@@ -204,7 +204,8 @@ std::pair<Vec3, double> largest_empty_sphere(const Cage& cage, const Vec3& start
 
 class Genesis {
  public:
-  Genesis(const RandomDensePackingParams& p, RandomDensePackingReport& rep) : p_(p), rep_(rep) {}
+  Genesis(const RandomDensePackingParams& p, RandomDensePackingReport& rep, const GenesisObserver& observer)
+      : p_(p), rep_(rep), observer_(observer) {}
 
   Specimen run() {
     const auto t0 = std::chrono::steady_clock::now();
@@ -333,6 +334,22 @@ class Genesis {
           rep_.step_bound, genesis_expected_steps(p_), stage));
     sim_->step(n);
     rep_.steps += n;
+    if (observer_) observe(stage);
+  }
+
+  // Reads the engine only (const queries), so that the specimen does not depend on being observed.
+  void observe(const char* stage) const {
+    GenesisProgress g;
+    g.stage = stage;
+    g.steps = rep_.steps;
+    g.expected_steps = genesis_expected_steps(p_);
+    g.step_bound = rep_.step_bound;
+    double solid = 0.0;
+    for (std::size_t k = 0; k < sim_->size(); ++k) solid += 4.0 / 3.0 * kPi * std::pow(sim_->radius(k), 3);
+    g.box_porosity = 1.0 - solid / p_.box.size().prod();
+    g.unbalanced_ratio = sim_->unbalanced_force_ratio();
+    g.wall_stress = wall_stress().mean();
+    observer_(g);
   }
 
   void zero_velocities() {
@@ -440,6 +457,7 @@ class Genesis {
 
   const RandomDensePackingParams& p_;
   RandomDensePackingReport& rep_;
+  const GenesisObserver& observer_;
   std::vector<double> final_r_;
   std::unique_ptr<Simulation> sim_;
 };
@@ -485,11 +503,12 @@ std::string genesis_report_json(const RandomDensePackingReport& r) {
   return j.dump();
 }
 
-Specimen random_dense_packing(const RandomDensePackingParams& params, RandomDensePackingReport* report) {
+Specimen random_dense_packing(const RandomDensePackingParams& params, RandomDensePackingReport* report,
+                              const GenesisObserver& observer) {
   RandomDensePackingReport local;
   RandomDensePackingReport& rep = report ? *report : local;
   rep = RandomDensePackingReport{};
-  return Genesis(params, rep).run();
+  return Genesis(params, rep, observer).run();
 }
 
 }  // namespace rockdem

@@ -28,8 +28,10 @@
 #include "specimen/specimen.h"
 #include "specimen/specimen_metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 namespace rockdem {
@@ -61,6 +63,32 @@ inline double genesis_expected_steps(double target_porosity, int growth_stages =
   const double servo = static_cast<double>(kServoChunk) *
                        (strain > 0.0 ? strain / kMaxServoStrain : -strain / (10.0 * kMaxServoStrain));
   return static_cast<double>(growth_stages) * steps_per_stage + servo + kSettleSteps;
+}
+
+// The loosest target porosity the genesis reaches (the scene parser refuses looser ones). The genesis
+// installs its stress by scaling the drawn radii; from spheres drawn denser than jammed it shrinks them
+// (slowly, kMaxServoStrain per chunk) and settles. From spheres drawn looser than jammed it must grow them
+// into jamming, 10 x faster while the packing is loose, and each growth step then overshoots the stress of
+// the stiff jammed packing: the servo does not settle within its step bound (measured in the 50 x 50 x
+// 100 mm prism with D = 7 mm: targets up to 0.42 settle, 0.43 to 0.89 all end at the bound). So the target
+// must not be looser than the box porosity at jamming: random close packing in the bulk (solid fraction
+// 1 - 0.366, docs/theory.md "Specimen genesis") and a looser layer of half a diameter along the six walls,
+// whose solid fraction kWallLayerSolidFraction makes the paper's prism (100 x 100 x 200 mm, D = 7 mm) jam
+// at kJammedBoxPorosity = 0.395. That gives 0.421 for the 50 x 50 x 100 mm prism (measured: 0.419 after
+// stabilisation). The parser refuses targets above it by more than kJammedPorosityTolerance, the estimate's
+// accuracy (the jammed porosity also moves by about 0.01 with the target): in that prism 0.44 and looser are
+// refused, 0.43 still fails in the genesis (exit 1). Refusing a reachable target would be worse than letting a
+// borderline one fail: the default 0.38 is refused only below D = 0.9 mm in the paper's prism (3 million
+// spheres). Made for seed 001's size law; a wider law jams denser, so the bound refuses only what is out of
+// reach.
+inline constexpr double kBulkJammedSolidFraction = 1.0 - 0.366;
+inline constexpr double kWallLayerSolidFraction = 0.459;
+inline constexpr double kJammedPorosityTolerance = 0.01;
+inline double jammed_box_porosity(double length, double width, double height, double mean_diameter) {
+  const double t = 0.5 * mean_diameter;  // the wall layer
+  const double interior = std::max(0.0, length - 2 * t) * std::max(0.0, width - 2 * t) * std::max(0.0, height - 2 * t);
+  const double share = interior / (length * width * height);
+  return 1.0 - (kBulkJammedSolidFraction * share + kWallLayerSolidFraction * (1.0 - share));
 }
 
 // The widest size law (largest / smallest diameter) the genesis takes; the scene parser refuses wider ones.
@@ -127,7 +155,22 @@ struct RandomDensePackingReport {
 // without threads and wall time, so that it is the same for any thread count.
 std::string genesis_report_json(const RandomDensePackingReport& r);
 
+// What the genesis is doing, for a progress line (io/progress.h): handed to the observer after every
+// engine chunk (50 or 200 steps) of the compaction and the stabilisation. The observer only reads: the
+// specimen is the same with or without one.
+struct GenesisProgress {
+  const char* stage = "";         // "compaction (growth to the drawn radii)", ..., "stabilisation"
+  std::int64_t steps = 0;         // engine steps so far
+  double expected_steps = 0.0;    // genesis_expected_steps (the cost model)
+  std::int64_t step_bound = 0;    // the genesis gives up there
+  double box_porosity = 0.0;      // 1 - sphere volume / box volume at the current radii
+  double unbalanced_ratio = 0.0;  // mean |net force| / mean contact force
+  double wall_stress = 0.0;       // Pa, mean compressive wall stress (the servo's target: locked_in_stress)
+};
+using GenesisObserver = std::function<void(const GenesisProgress&)>;
+
 // Throws std::runtime_error (naming the stage) when the step bound is reached or the stress cannot be reached.
-Specimen random_dense_packing(const RandomDensePackingParams& params, RandomDensePackingReport* report = nullptr);
+Specimen random_dense_packing(const RandomDensePackingParams& params, RandomDensePackingReport* report = nullptr,
+                              const GenesisObserver& observer = {});
 
 }  // namespace rockdem

@@ -29,7 +29,9 @@ check_one() {  # command scene
   [[ $(printf '%s\n' "$err" | grep -c .) -eq 1 ]] || why+=" stderr has $(printf '%s\n' "$err" | grep -c .) lines, expected 1;"
   [[ $err == *"$name"* ]] || why+=" message does not name the file;"
   [[ -z $line || $err == *"$name:$line"* ]] || why+=" message does not name line $line;"
-  [[ -z $key || $err == *"'$key'"* ]] || why+=" message does not name key '$key';"
+  local shown=$key  # a key over 80 characters is echoed cut: its first 80 and "…" (dem/io/scene.h, kEchoChars)
+  [[ ${#key} -gt 80 ]] && shown="${key:0:80}…"
+  [[ -z $key || $err == *"'$shown"* ]] || why+=" message does not name key '$key';"
   [[ $err == *"given "* && $err == *"expected "* ]] || why+=" message lacks 'given' or 'expected';"
   [[ -z $(ls -A "$dir") ]] || why+=" wrote: $(ls -A "$dir" | tr '\n' ' ');"
   if [[ -n $why ]]; then
@@ -61,8 +63,10 @@ if [[ $rc -ne 2 || -n $(ls -A "$dir") || $(grep -c . "$work/stderr") -ne 1 ]] ||
   echo "FAIL: --out /dev/null/results (exit $rc): $(cat "$work/stderr")"; fail=1
 fi
 
-# Resource limits: 0.15 mm spheres in the base specimen are ~8e7 particles (~90 GiB, ~5e5 h).
-huge=(--set specimen.mean_diameter=0.00015)
+# Resource limits: 0.15 mm spheres in the base specimen are ~8e7 particles (~90 GiB, ~5e5 h). (Their prism
+# jams at a box porosity of 0.367, and the default target 0.38 would be refused as out of the genesis's reach
+# before the limits are looked at: 0.36 is within it.)
+huge=(--set specimen.mean_diameter=0.00015 --set specimen.target_porosity=0.36)
 dir="$work/huge"
 mkdir -p "$dir"
 (cd "$dir" && "$bin" run "$src/tests/bad_scenes/_base.toml" "${huge[@]}" --quiet >"$work/stdout" 2>"$work/stderr")
@@ -77,8 +81,26 @@ if [[ $rc -ne 0 ]] || ! grep -q "memory (rough)" "$work/stdout" || ! grep -q "ru
    || ! grep -q "beyond this machine" "$work/stdout"; then
   echo "FAIL: check of the huge scene (exit $rc) does not print both estimates and the warning"; cat "$work/stdout"; fail=1
 fi
+# Output size (issue 19): a snapshot and a series row at every step of a slow platen are ~36 TB, beyond any
+# free disk here: `rockdem run` refuses (exit 2, naming output.snapshot_interval, nothing written) unless
+# --force, and `rockdem check` (exit 0) prints the estimate, the free space and a warning line.
+disk=(--set loading.platen_speed=1e-4 --set measurement.series_interval=1e-9 --set output.snapshot_interval=1e-9)
+dir="$work/disk"
+mkdir -p "$dir"
+(cd "$dir" && "$bin" run "$src/tests/bad_scenes/_base.toml" "${disk[@]}" --quiet >"$work/stdout" 2>"$work/stderr")
+rc=$?
+if [[ $rc -ne 2 || -n $(ls -A "$dir") || $(grep -c . "$work/stderr") -ne 1 ]] || ! grep -q "key 'output.snapshot_interval'" "$work/stderr" \
+   || ! grep -q "exceeds the .* free" "$work/stderr"; then
+  echo "FAIL: a scene beyond the free disk space not refused (exit $rc): $(cat "$work/stderr")"; fail=1
+fi
+(cd "$dir" && "$bin" check "$src/tests/bad_scenes/_base.toml" "${disk[@]}" >"$work/stdout" 2>"$work/stderr")
+rc=$?
+if [[ $rc -ne 0 ]] || ! grep -q "output (estimate)" "$work/stdout" || ! grep -q "free space for the output" "$work/stdout" \
+   || ! grep -q "beyond the free disk space" "$work/stdout"; then
+  echo "FAIL: check of the disk-filling scene (exit $rc) does not print the estimate and the warning"; cat "$work/stdout"; fail=1
+fi
 # ... and the base scene (within the limits) gets no warning.
 (cd "$dir" && "$bin" check "$src/tests/bad_scenes/_base.toml" >"$work/stdout" 2>&1)
-if grep -q "beyond this machine" "$work/stdout"; then echo "FAIL: base scene reported beyond the machine"; fail=1; fi
+if grep -q "beyond this machine\|beyond the free disk" "$work/stdout"; then echo "FAIL: base scene reported beyond the machine"; fail=1; fi
 [[ $fail -eq 0 ]] && echo "all bad-input checks passed"
 exit $fail

@@ -99,8 +99,10 @@ TEST(IoBadScenes, EachIsRejectedWithOneMessageNamingFileLineKeyGivenExpected) {
       EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
       EXPECT_EQ(msg.rfind(want.line > 0 ? path + ":" + std::to_string(want.line) : path, 0), 0u) << msg;
       if (!want.key.empty()) {
-        EXPECT_NE(msg.find("'" + want.key + "'"), std::string::npos) << msg;
+        // A key longer than kEchoChars is echoed cut (issue 19): its first characters and "…".
+        EXPECT_NE(msg.find("'" + rockdem::echo_for_message(want.key) + "'"), std::string::npos) << msg;
       }
+      EXPECT_LT(msg.size(), 1500u) << "a long value or key is echoed whole";
       EXPECT_NE(msg.find(e.given()), std::string::npos) << msg;
       EXPECT_NE(msg.find(e.expected()), std::string::npos) << msg;
     }

@@ -2,6 +2,7 @@
 // ETA from the elapsed time and the fraction done.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -73,4 +74,34 @@ TEST(IoProgress, OneRewrittenLineOnATerminal) {
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;  // only the final report ends the line
   EXPECT_EQ(out.back(), '\n');
   EXPECT_NE(out.find("\x1b[K"), std::string::npos);
+}
+
+// The genesis's line (issue 19): stage, porosity, unbalanced ratio, wall stress, and an ETA from the cost
+// model's expected steps with the most it can take at the step bound. 2000 of 8000 expected steps in 10 s:
+// ETA 30 s; the bound of 24000 steps is 22000 steps = 110 s away at that rate.
+TEST(IoProgress, GenesisLineShowsStagePorosityRatioAndEta) {
+  rockdem::GenesisProgressState g;
+  g.stage = "stabilisation";
+  g.step = 2000;
+  g.expected_steps = 8000;
+  g.step_bound = 24000;
+  g.porosity = 0.4012;
+  g.unbalanced_ratio = 0.0123;
+  g.wall_stress = 1.1e6;
+  const std::string l = ProgressReporter::line(g, 10.0);
+  for (const char* part : {"genesis: stabilisation", "step    2000", "porosity 0.4012", "unbalanced 0.0123",
+                           "wall stress 1.100 MPa", "elapsed 10s", "ETA ~30s", "<= 1m50s at the step bound 24000"})
+    EXPECT_NE(l.find(part), std::string::npos) << part << " not in: " << l;
+  // Past the expected steps the ETA does not go negative (the fraction is capped below 1).
+  g.step = 9000;
+  EXPECT_EQ(ProgressReporter::line(g, 10.0).find("ETA ~?"), std::string::npos);
+  // Plain lines, at most one per interval, and the final one always.
+  std::FILE* f = std::tmpfile();
+  ProgressReporter r(f, 3600.0, ProgressReporter::Style::Plain);
+  r.update(g);
+  r.update(g);
+  r.finish(g);
+  const std::string out = contents(f);
+  std::fclose(f);
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 2) << out;
 }

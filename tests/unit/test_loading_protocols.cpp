@@ -1,6 +1,7 @@
 // Loading protocols as state machines, driven with prescribed stress histories.
 #include <gtest/gtest.h>
 
+#include "io/scene.h"
 #include "loading/cyclic.h"
 #include "loading/monotonic.h"
 
@@ -93,4 +94,58 @@ TEST(LoadingProtocols, ProgressExtrapolatesThePostPeakStop) {
   c.strain = 0.019;
   EXPECT_LE(stop.progress(c, true).fraction, 1.0);
   EXPECT_NEAR(stop.progress(c, true).fraction, 0.019 / 0.02, 1e-12);
+}
+
+// Issue 19, class 1: the post-peak rule of a bonded specimen waits for the first bond break. The stress
+// overshoot when the platen starts (2 MPa, then relaxing to 1.5) is not failure, whatever the sampling
+// that catches it; once a bond has broken, the same drop is.
+TEST(LoadingProtocols, PostPeakRuleWaitsForTheFirstBreakInABondedSpecimen) {
+  StopCriterion bonded = stop_at(0.02, 0.8);
+  bonded.require_break = true;
+  ControlState c;
+  c.strain = 3.6e-6;
+  c.stress = 1.5e6;
+  c.peak_stress = 1.99e6;
+  c.peak_strain = 1e-6;
+  c.breaks = 0;
+  EXPECT_FALSE(bonded.peak_meaningful(c));
+  EXPECT_FALSE(bonded.reached(c, nullptr));
+  EXPECT_TRUE(bonded.progress(c, true).upper_bound);  // no extrapolation from a transient
+  MonotonicProtocol m(0.03, bonded);
+  EXPECT_EQ(m.update(c).phase, PlatenPhase::Load);
+  c.breaks = 1;
+  std::string why;
+  EXPECT_TRUE(bonded.reached(c, &why));
+  EXPECT_NE(why.find("of the peak"), std::string::npos) << why;
+  EXPECT_EQ(m.update(c).phase, PlatenPhase::Done);
+  // Without bonds there is nothing to break: min_peak alone (as before).
+  StopCriterion unbonded = stop_at(0.02, 0.8);
+  c.breaks = 0;
+  EXPECT_TRUE(unbonded.reached(c, nullptr));
+  // The strain limit holds either way.
+  c.strain = 0.02;
+  EXPECT_TRUE(bonded.reached(c, nullptr));
+  // The scene's criterion asks for a break exactly when the specimen has bonds.
+  LoadingParams lp;
+  EXPECT_TRUE(stop_criterion(lp, true).require_break);
+  EXPECT_FALSE(stop_criterion(lp, false).require_break);
+}
+
+TEST(LoadingProtocols, CyclicBranchFailureAlsoWaitsForABreak) {
+  StopCriterion bonded = stop_at(0.05, 0.8);
+  bonded.require_break = true;
+  CyclicProtocol c({100e6}, 0.5e6, {0.03, 0.03, 0.03}, true, bonded);
+  ControlState s;
+  s.strain = 1e-5;
+  s.stress = 2e6;
+  s.peak_stress = 2e6;
+  EXPECT_EQ(c.update(s).phase, PlatenPhase::Load);
+  s.stress = 1.2e6;  // the start-up transient relaxing, no break: keep loading
+  EXPECT_EQ(c.update(s).phase, PlatenPhase::Load);
+  s.stress = 60e6;
+  s.peak_stress = 60e6;
+  s.breaks = 40;
+  EXPECT_EQ(c.update(s).phase, PlatenPhase::Load);
+  s.stress = 40e6;
+  EXPECT_EQ(c.update(s).phase, PlatenPhase::Done);
 }

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <map>
 #include <numbers>
+#include <vector>
 
 namespace rockdem {
 namespace {
@@ -203,6 +204,16 @@ TEST(SpecimenRandomDense, StepsStayWithinTheCostModel) {
   }
 }
 
+// Positions, radii, bonds and the genesis record bit for bit the same.
+void expect_same_specimen(const Specimen& a, const Specimen& b) {
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.bonds.size(), b.bonds.size());
+  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), b.size() * sizeof(Vec3)), 0);
+  EXPECT_EQ(std::memcmp(a.radius.data(), b.radius.data(), b.size() * sizeof(double)), 0);
+  EXPECT_EQ(std::memcmp(a.bonds.data(), b.bonds.data(), b.bonds.size() * sizeof(BondSpec)), 0);
+  EXPECT_EQ(a.provenance.genesis, b.provenance.genesis);
+}
+
 // The same seed gives the same specimen bit for bit, on 1 and 2 threads; another seed another one.
 TEST(SpecimenRandomDense, BitwiseTheSameOnOneAndTwoThreads) {
   const auto& a = genesis(4);
@@ -211,16 +222,32 @@ TEST(SpecimenRandomDense, BitwiseTheSameOnOneAndTwoThreads) {
   RandomDensePackingReport rep;
   const Specimen b = random_dense_packing(p, &rep);
   EXPECT_EQ(rep.threads, 2);
-  ASSERT_EQ(a.specimen.size(), b.size());
-  ASSERT_EQ(a.specimen.bonds.size(), b.bonds.size());
-  EXPECT_EQ(std::memcmp(a.specimen.position.data(), b.position.data(), b.size() * sizeof(Vec3)), 0);
-  EXPECT_EQ(std::memcmp(a.specimen.radius.data(), b.radius.data(), b.size() * sizeof(double)), 0);
-  EXPECT_EQ(std::memcmp(a.specimen.bonds.data(), b.bonds.data(), b.bonds.size() * sizeof(BondSpec)), 0);
-  EXPECT_EQ(a.specimen.provenance.genesis, b.provenance.genesis);
+  expect_same_specimen(a.specimen, b);
   EXPECT_EQ(a.report.steps, rep.steps);
   const auto& c = genesis(1);
   EXPECT_TRUE(c.specimen.size() != b.size() ||
               std::memcmp(c.specimen.position.data(), b.position.data(), b.size() * sizeof(Vec3)) != 0);
+}
+
+// Issue 19, class 7: the genesis reports its progress (stage, porosity, unbalanced ratio, steps against the
+// cost model) to an observer, which only reads: the specimen is bit for bit the one made without it.
+TEST(SpecimenRandomDense, AnObserverSeesTheProgressAndChangesNothing) {
+  const auto& a = genesis(4);
+  std::vector<GenesisProgress> seen;
+  RandomDensePackingReport rep;
+  const Specimen b = random_dense_packing(cube_params(4), &rep, [&](const GenesisProgress& g) { seen.push_back(g); });
+  expect_same_specimen(a.specimen, b);
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.back().steps, rep.steps);
+  EXPECT_EQ(seen.back().step_bound, rep.step_bound);
+  EXPECT_DOUBLE_EQ(seen.back().expected_steps, genesis_expected_steps(cube_params(4)));
+  EXPECT_EQ(std::string(seen.front().stage), "compaction (growth to the drawn radii)");
+  EXPECT_EQ(std::string(seen.back().stage), "stabilisation");
+  for (std::size_t k = 1; k < seen.size(); ++k) EXPECT_GT(seen[k].steps, seen[k - 1].steps);
+  // The box porosity at the first chunk is that of the half-size radii: 1 - (1 - n) / 8 (before any servo).
+  EXPECT_NEAR(seen.front().box_porosity, 1.0 - (1.0 - 0.38) * std::pow(0.5 + 0.5 / kGrowthStages, 3), 0.01);
+  EXPECT_NEAR(seen.back().wall_stress, cube_params(4).locked_in_stress, 0.2 * cube_params(4).locked_in_stress);
+  EXPECT_LT(seen.back().unbalanced_ratio, cube_params(4).unbalanced_tolerance);
 }
 
 // `rockdem run --threads N` passes N to the genesis as well as to the experiment (specimen_from_scene's
