@@ -206,9 +206,20 @@ void add_bench_command(CLI::App& app) {
       q = p;
       q.contact.friction = 0.0;
       others.push_back(run_variant("frictionless", bonded, q, *steps, *repeats));
-      q = p;
+      // The parallel reading (its fitted E-bar and lambda-bar, validation/seed001_paper/calibration_record_parallel.json),
+      // in the contact pass and in the bond law's own pass (bond_only needs the contact pass).
+      SimulationParams par = p;
+      par.bond.pair_stiffness = PairStiffness::Parallel;
+      par.bond.moment_weight = 1.0;
+      par.bond.youngs_modulus = 10.9e9;
+      par.bond.radius_multiplier = 1.524;
+      others.push_back(run_variant("parallel_reading", bonded, par, *steps, *repeats));
+      q = par;
       q.integration.fused_bonds = false;  // the bond law's own pass and output records (before 2026-12-14)
-      others.push_back(run_variant("separate_bond_pass", bonded, q, *steps, *repeats));
+      others.push_back(run_variant("separate_bond_pass_parallel", bonded, q, *steps, *repeats));
+      q = p;
+      q.integration.rotational_damping = false;
+      others.push_back(run_variant("no_rotational_damping", bonded, q, *steps, *repeats));
       q = p;
       q.integration.simd_pairs = false;  // one pair at a time (pair_loop), as before 2026-12-15
       others.push_back(run_variant("scalar_pairs", bonded, q, *steps, *repeats));

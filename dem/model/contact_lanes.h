@@ -110,7 +110,7 @@ void pair_lanes(const Law& law, const ParticleStore& p, PairContacts& c, std::si
       const double dist2 = dx[l] * dx[l] + dy[l] * dy[l] + dz[l] * dz[l];
       const double rsum = ri[l] + rj[l];
       const double reach = rsum - rest[l];
-      const bool touch = carried[l] == 0.0 && dist2 < reach * reach;
+      const bool touch = (carried[l] == 0.0) & (dist2 < reach * reach);  // no short circuit: keeps the loop vectorised
       const double dist = std::sqrt(dist2);
       const double inv_dist = 1.0 / dist;
       const double nx = dx[l] * inv_dist, ny = dy[l] * inv_dist, nz = dz[l] * inv_dist;

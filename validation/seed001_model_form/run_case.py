@@ -122,13 +122,16 @@ def stat(vals):
 
 
 def main():
-    a = case_args(lambda p: p.add_argument("--readings", default="", help="comma-separated subset of reading names"))
+    def extra(p):
+        p.add_argument("--readings", default="", help="comma-separated subset of reading names")
+        p.add_argument("--seeds", default="", help="comma-separated specimen seeds (default 1,2,3; quick: 1)")
+    a = case_args(extra)
     t_case = time.time()
     quantities, notes, figures = [], [], []
     wanted = set(filter(None, a.readings.split(",")))
     full = a.mode == "full"
     readings = [r for r in READINGS if (not wanted or r[0] in wanted) and (full or r[0] in ("parallel_b1", "bond_only_b0"))]
-    seeds = SEEDS if full else [1]
+    seeds = [int(x) for x in a.seeds.split(",") if x] or (SEEDS if full else [1])
     reduced = [] if full else REDUCED
     fixed = {"parallel": ["bonds.modulus=10.9e9", "bonds.radius_multiplier=1.524"],
              "bond_only": ["bonds.radius_multiplier=1.2"]}
@@ -211,8 +214,11 @@ def main():
         entry["shear_modes_30"] = [m["shear_modes_30"] for m in ms]
         entry["tensile_modes"] = [m["tensile_modes"] for m in ms]
         entry["shear_modes"] = [m["shear_modes"] for m in ms]
-        # A prediction counts as reproduced when it is within tolerance on every seed.
-        entry["reproduced"] = sorted(k for k in (hs[0] if hs else {}) if hs and all(h[k] for h in hs))
+        # A prediction counts as reproduced when it is within tolerance on every seed; a fitted quantity is no
+        # prediction (E in the parallel reading, whose bond stiffness is fitted to it).
+        not_predicted = {"E"} if pair == "parallel" else set()
+        entry["reproduced"] = sorted(k for k in (hs[0] if hs else {})
+                                     if k not in not_predicted and hs and all(h[k] for h in hs))
         table[name] = entry
         t_runs = sum(r[4] for r in done)
         for key, label in (("E", "E"), ("nu", "Poisson's ratio"), ("tensile_share", "tensile share"),
