@@ -251,40 +251,6 @@ TEST(EngineNeighbors, CellListMatchesBruteForce) {
 // damping: the energy balance closes. The dissipation is accumulated with the half-step velocities of
 // the force evaluation, the boundary work by the trapezoidal rule: both O(dt) accounting errors, here
 // about 5e-4 of the work done; the test allows 5e-3.
-// The same with the bond-only reading, half-weighted moments, and spins damped as well (theory.md eqs. 6-10):
-// the handover moves spring energy from the bond to the contact, and only the rest counts as released.
-class EnergyBalanceReadings : public ::testing::TestWithParam<int> {};
-
-TEST_P(EnergyBalanceReadings, ClosesInADampedPlatenTest) {
-  LatticeOptions o;
-  o.nx = 3;
-  o.ny = 3;
-  o.nz = 6;
-  o.position_jitter = 0.002;
-  o.radius_jitter = 0.02;
-  o.bond_gap = 0.05;
-  const auto s = make_lattice(o);
-  SimulationParams p;
-  p.integration.local_damping = 0.05;
-  p.bond.pair_stiffness = GetParam() == 0 ? PairStiffness::Parallel : PairStiffness::BondOnly;
-  p.bond.moment_weight = 0.5;
-  p.bond.radius_multiplier = 0.6;
-  Simulation sim(s, p);
-  sim.add_wall(s.box.lo, Vec3::UnitZ());
-  const auto top = sim.add_wall(s.box.hi, -Vec3::UnitZ());
-  sim.set_wall_velocity(top, Vec3(0, 0, -2.0));
-  sim.step(4000);
-  const auto e = sim.energy();
-  EXPECT_GT(e.local_damping, 0.0);
-  EXPECT_GT(sim.break_events().size(), 0u);
-  EXPECT_GT(e.bond_released, 0.0);
-  EXPECT_LT(e.relative_closure_error(), 5e-3) << "closure error " << e.closure_error() << " J of "
-                                              << e.boundary_work << " J";
-}
-
-INSTANTIATE_TEST_SUITE_P(PairStiffness, EnergyBalanceReadings, ::testing::Values(0, 1),
-                         [](const auto& param_info) { return param_info.param == 0 ? "parallel" : "bond_only"; });
-
 Specimen damped_column() {
   LatticeOptions o;
   o.nx = 3;
@@ -322,6 +288,30 @@ TEST(EngineMechanics, EnergyBalanceClosesInADampedPlatenTest) {
   EXPECT_GT(sim.wall_normal_force(top), 0.0);
   EXPECT_NEAR(sim.wall_displacement(top).z(), -2.0 * sim.time(), 1e-12);
 }
+
+// The same with the bond-only reading, half-weighted moments, and spins damped as well (theory.md eqs. 6-10):
+// the handover moves spring energy from the bond to the contact, and only the rest counts as released.
+class EnergyBalanceReadings : public ::testing::TestWithParam<int> {};
+
+TEST_P(EnergyBalanceReadings, ClosesInADampedPlatenTest) {
+  const auto s = damped_column();
+  SimulationParams p;
+  p.integration.local_damping = 0.05;
+  p.bond.pair_stiffness = GetParam() == 0 ? PairStiffness::Parallel : PairStiffness::BondOnly;
+  p.bond.moment_weight = 0.5;
+  p.bond.radius_multiplier = 0.6;
+  Simulation sim(s, p);
+  compress_column(sim, s);
+  const auto e = sim.energy();
+  EXPECT_GT(e.local_damping, 0.0);
+  EXPECT_GT(sim.break_events().size(), 0u);
+  EXPECT_GT(e.bond_released, 0.0);
+  EXPECT_LT(e.relative_closure_error(), 5e-3) << "closure error " << e.closure_error() << " J of "
+                                              << e.boundary_work << " J";
+}
+
+INSTANTIATE_TEST_SUITE_P(PairStiffness, EnergyBalanceReadings, ::testing::Values(0, 1),
+                         [](const auto& param_info) { return param_info.param == 0 ? "parallel" : "bond_only"; });
 
 }  // namespace
 }  // namespace rockdem
